@@ -1,0 +1,1 @@
+# The myxo executable: placeholder until implemented.

@@ -1,0 +1,3 @@
+add_library(myxo_analysis INTERFACE)
+target_include_directories(myxo_analysis INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(myxo_analysis INTERFACE myxo_core)

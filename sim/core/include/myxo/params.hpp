@@ -1,0 +1,58 @@
+#pragma once
+// Model parameters, all SI. Defaults are thesis Table 2.1 (Chapter 2).
+#include <cstdint>
+#include <string>
+
+namespace myxo {
+
+enum class EngineKind { Distributed, Rear };  // thesis 2.2 "Engine forces"
+
+struct CellParams {
+  double L = 5e-6;         // cell length, m
+  double W = 0.5e-6;       // cell width, m
+  int N = 10;              // particles per cell
+  double k_l = 1e-2;       // linear spring stiffness, N/m
+  double k_a = 1e-15;      // angular spring stiffness, N*m
+  double k_c = 6e-4;       // collision stiffness, N/m
+  double F_e = 100e-12;    // engine force per cell, N
+  double v_b = 4e-6 / 60;  // gliding speed, m/s
+  EngineKind engine = EngineKind::Distributed;
+
+  double l0() const { return (L - W) / (N - 1); }
+  double zeta_t() const { return (F_e / N) / v_b; }  // tangential drag, N*s/m
+  double zeta_n() const { return 2.0 * zeta_t(); }   // normal drag, N*s/m
+};
+
+struct ReversalParams {
+  bool enabled = true;
+  double mean = 8.8 * 60;  // s
+  double sd = 2.1 * 60;    // s
+};
+
+struct DomainParams {
+  bool periodic = true;   // false: open plane
+  double side = 100e-6;   // square side, m (periodic only)
+};
+
+struct SolverParams {
+  std::string integrator = "dopri5";
+  double atol = 2.5e-10;     // absolute tolerance on positions, m
+  double max_step = 0.0;     // s; 0 means the thesis's W/(4 v_b)
+  double initial_step = 1e-3;  // s
+  double min_step = 1e-12;     // s; a step below this is a numerical failure
+};
+
+struct ModelParams {
+  CellParams cell;
+  ReversalParams reversal;
+  DomainParams domain;
+  SolverParams solver;
+  bool contacts = true;         // segment-segment collisions between and within cells
+  bool bending_limiter = true;  // Chapter 2 r_i / r_{i+2} limiter
+
+  double max_step() const {
+    return solver.max_step > 0 ? solver.max_step : cell.W / (4.0 * cell.v_b);
+  }
+};
+
+}  // namespace myxo

@@ -1,0 +1,37 @@
+#pragma once
+// Population state: contiguous arrays, one particle per row.
+// Particle i of cell c is row c*N + i. Positions are continuous within a cell
+// (a cell is never cut by the periodic wrap); whole cells are shifted by box
+// multiples so that each cell's first particle lies inside the box.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace myxo {
+
+using Positions = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+struct Population {
+  int N = 10;                        // particles per cell
+  Positions r;                       // (cells*N) x 2, m
+  std::vector<int> ke;               // engine direction per cell: +1 (particle 0 leads) or -1
+  std::vector<double> t_last_reversal;  // s
+  std::vector<double> T_R;              // current reversal interval per cell, s (inf: never)
+
+  int cells() const { return static_cast<int>(ke.size()); }
+  int particles() const { return static_cast<int>(r.rows()); }
+  int row(int cell, int i) const { return cell * N + i; }
+  // Index of the leading / trailing particle within a cell.
+  int lead(int cell) const { return ke[cell] > 0 ? 0 : N - 1; }
+  int trail(int cell) const { return ke[cell] > 0 ? N - 1 : 0; }
+
+  void resize(int cells, int n) {
+    N = n;
+    r.setZero(static_cast<Eigen::Index>(cells) * n, 2);
+    ke.assign(cells, 1);
+    t_last_reversal.assign(cells, 0.0);
+    T_R.assign(cells, 0.0);
+  }
+};
+
+}  // namespace myxo

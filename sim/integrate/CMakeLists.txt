@@ -1,0 +1,3 @@
+add_library(myxo_integrate INTERFACE)
+target_include_directories(myxo_integrate INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(myxo_integrate INTERFACE myxo_core)

@@ -1,0 +1,73 @@
+#pragma once
+// A scenario: everything one run needs, read from a TOML file (user units) and
+// converted to SI here. Bad input throws ScenarioError with a one-line message
+// naming the file, the key and the allowed range.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "myxo/params.hpp"
+
+namespace myxo {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class InitKind {
+  Straight,       // one straight cell, trailing particle offset (thesis 2.3)
+  TwoRandom,      // two cells, random orientations, leading particles in an L x L square (2.3)
+  Random,         // random positions and orientations, no overlaps
+  AlignedRandom,  // all along +-x, random positions, no overlaps
+  AlignedPacked,  // aligned and densely packed lattice (2.A, Fig 2.7)
+  H5md,           // a frame of an H5MD trajectory
+  Csv,            // CSV of particle positions: cell, particle, x, y (um) + engine direction
+};
+
+struct InitParams {
+  InitKind kind = InitKind::Random;
+  int cells = 1;
+  double offset_fraction = 0.01;  // Straight: trailing particle offset as a fraction of W
+  double square = 0.0;            // TwoRandom: side of the square for leading particles, m (0: L)
+  double angle = 0.0;             // Straight: orientation of the cell axis, rad
+  bool random_direction = false;  // Aligned*: each cell +x or -x at random (else k^e random too)
+  std::string file;               // H5md / Csv: path, relative to the scenario file
+  int frame = -1;                 // H5md: frame index (-1: last)
+};
+
+struct OutputParams {
+  double duration = 60.0;        // simulated time, s
+  double frame_interval = 10.0;  // simulated time between frames, s
+  double fps = 25.0;             // movie frames per second
+  std::string colouring = "plain";  // plain | speed (more in the renderer issue)
+  int width = 1280, height = 720;   // movie size, pixels
+  std::string title;                // optional title line
+};
+
+struct Scenario {
+  std::string name;         // file stem, e.g. "movie-2.6"
+  std::string description;  // one line, shown by `myxo list`
+  std::string source;       // path of the file it was read from ("" for built-in)
+  ModelParams model;
+  InitParams init;
+  OutputParams output;
+  uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+};
+
+// Parses a scenario file. Throws ScenarioError.
+Scenario load_scenario(const std::string& path);
+// Parses TOML text (for tests); `origin` is used in error messages.
+Scenario parse_scenario(const std::string& toml_text, const std::string& origin);
+// Applies "section.key=value" overrides (the CLI's --set), in user units,
+// with the same validation as the file. Throws ScenarioError.
+void apply_override(Scenario& s, const std::string& assignment);
+// Re-validates the cross-key constraints (after overrides).
+void validate(const Scenario& s);
+// The directory holding the shipped scenarios (set at build time, overridable
+// by the MYXO_SCENARIOS environment variable).
+std::string scenarios_dir();
+
+}  // namespace myxo

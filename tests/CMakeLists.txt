@@ -1,0 +1,24 @@
+# Every tests/test_<area>*.cpp is its own doctest executable and its own CTest test.
+# test_render* link only the renderer; the others link the whole core.
+find_package(doctest REQUIRED)
+add_library(myxo_doctest_main OBJECT doctest_main.cpp)
+target_link_libraries(myxo_doctest_main PUBLIC doctest::doctest)
+
+add_library(myxo_test_all INTERFACE)
+target_link_libraries(myxo_test_all INTERFACE
+  myxo_core myxo_scenario myxo_forces myxo_integrate myxo_init myxo_analysis myxo_io myxo_run)
+
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src IN LISTS test_sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE myxo_doctest_main doctest::doctest)
+  if(name MATCHES "^test_render")
+    target_link_libraries(${name} PRIVATE myxo_render)
+  else()
+    target_link_libraries(${name} PRIVATE myxo_test_all)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    MYXO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MYXO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
