@@ -1,3 +1,4 @@
-add_library(myxo_init INTERFACE)
-target_include_directories(myxo_init INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(myxo_init INTERFACE myxo_core)
+# Initial configurations.
+add_library(myxo_init STATIC init.cpp)
+target_include_directories(myxo_init PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(myxo_init PUBLIC myxo_core myxo_forces)

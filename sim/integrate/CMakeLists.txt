@@ -1,3 +1,4 @@
-add_library(myxo_integrate INTERFACE)
-target_include_directories(myxo_integrate INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(myxo_integrate INTERFACE myxo_core)
+# Integrators behind one interface (integrator.hpp).
+add_library(myxo_integrate STATIC dopri5.cpp)
+target_include_directories(myxo_integrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(myxo_integrate PUBLIC myxo_core)

@@ -35,3 +35,24 @@ struct Population {
 };
 
 }  // namespace myxo
+
+#include <cmath>
+
+namespace myxo {
+
+// Shifts each whole cell by box multiples so that its first particle lies in
+// [0, box)^2. A cell is never cut: its shape is unchanged. box <= 0: no-op.
+inline void wrap_cells_into_box(Population& pop, double box) {
+  if (box <= 0) return;
+  for (int c = 0; c < pop.cells(); ++c) {
+    const int p0 = c * pop.N;
+    const double sx = std::floor(pop.r(p0, 0) / box) * box, sy = std::floor(pop.r(p0, 1) / box) * box;
+    if (sx == 0 && sy == 0) continue;
+    for (int i = 0; i < pop.N; ++i) {
+      pop.r(p0 + i, 0) -= sx;
+      pop.r(p0 + i, 1) -= sy;
+    }
+  }
+}
+
+}  // namespace myxo

@@ -1,0 +1,57 @@
+#include <cmath>
+#include <cstdlib>
+
+#include "myxo/forces.hpp"
+#include "myxo/neighbour_grid.hpp"
+#include "myxo/segment.hpp"
+
+namespace myxo {
+
+// Each cell gathers the contact forces on its own segment ends, so a pair is
+// evaluated once from each side. The pair is always solved in a canonical
+// order (lower segment id first) so both sides see bit-identical geometry and
+// the forces are exactly opposite.
+void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  const int N = ctx.pop.N, spc = N - 1;
+  const double W2 = W_ * W_;
+  // Broad-phase reach: midpoints farther apart than the longest segment plus W cannot touch.
+  const double reach2 = ctx.grid->bin_reach() * ctx.grid->bin_reach();
+  for (int c = first; c < last; ++c) {
+    for (int i = 0; i < spc; ++i) {
+      const int s = c * spc + i;
+      const int ps = c * N + i;
+      ctx.grid->for_each_near(s, [&](int q) {
+        const int cq = q / spc, j = q % spc;
+        if (q == s || (cq == c && std::abs(i - j) < 2)) return;  // adjacent segments share an end
+        const int pq = cq * N + j;
+        const bool s_first = s < q;
+        const int p1 = s_first ? ps : pq, p2 = s_first ? pq : ps;
+        const Eigen::Vector2d a1 = ctx.r.row(p1), b1 = ctx.r.row(p1 + 1);
+        const Eigen::Vector2d shift = periodic_shift(a1, ctx.r.row(p2).transpose(), box_);
+        const Eigen::Vector2d a2 = ctx.r.row(p2).transpose() + shift, b2 = ctx.r.row(p2 + 1).transpose() + shift;
+        if ((0.5 * (a1 + b1 - a2 - b2)).squaredNorm() >= reach2) return;
+        const ClosestPoints cp = closest_points(a1, b1, a2, b2);
+        if (cp.dist2 >= W2) return;
+        const double d = std::sqrt(cp.dist2);
+        Eigen::Vector2d dir;
+        if (d > 1e-6 * W_) {
+          dir = cp.d / d;
+        } else {  // coincident: push along the normal of the first segment
+          const Eigen::Vector2d u = b1 - a1;
+          const double lu = u.norm();
+          dir = lu > 0 ? Eigen::Vector2d(-u.y() / lu, u.x() / lu) : Eigen::Vector2d(1, 0);
+        }
+        const Eigen::Vector2d f = (k_ * (W_ - d)) * dir;  // on segment 1, away from segment 2
+        if (s_first) {
+          F.row(ps) += (1 - cp.s) * f;
+          F.row(ps + 1) += cp.s * f;
+        } else {
+          F.row(ps) -= (1 - cp.t) * f;
+          F.row(ps + 1) -= cp.t * f;
+        }
+      });
+    }
+  }
+}
+
+}  // namespace myxo

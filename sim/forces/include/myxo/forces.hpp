@@ -1,0 +1,114 @@
+#pragma once
+// Force laws of thesis 2.2, one class per law, one file per class.
+// A ForceTerm adds its forces (N) to F for particle positions r (m). Terms
+// are evaluated cell by cell: a term writes only the rows of the cells it is
+// asked for, so cells can be spread over threads without racing and the sum
+// is the same bit for bit whatever the thread count.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "myxo/params.hpp"
+#include "myxo/population.hpp"
+
+namespace myxo {
+
+class NeighbourGrid;
+
+// Per-particle unit tangent (direction of motion, thesis 2.2 "Engine forces")
+// and unit normal (tangent rotated by pi/2), shared by engine and drag.
+struct Frames {
+  Positions t, n;
+};
+
+// What a force term may read while it adds forces.
+struct ForceContext {
+  const Population& pop;     // topology, engine directions
+  const Positions& r;        // positions being evaluated (an integrator stage)
+  const Frames& frames;      // tangents and normals at r
+  const NeighbourGrid* grid; // broad phase, built at r (nullptr if no contacts)
+};
+
+class ForceTerm {
+ public:
+  virtual ~ForceTerm() = default;
+  virtual std::string name() const = 0;
+  // Adds the forces on the particles of cells [first, last) to F.
+  virtual void add(const ForceContext& ctx, int first, int last, Positions& F) const = 0;
+};
+
+// Hooke's law along each spring l_i = r_{i+1} - r_i. The force on particle i
+// is +k^l (l_i - l0) l_i/l_i (the thesis prints a minus sign: a typo, see docs/MODEL.md).
+class LinearSpring final : public ForceTerm {
+ public:
+  LinearSpring(double k_l, double l0) : k_(k_l), l0_(l0) {}
+  std::string name() const override { return "LinearSpring"; }
+  void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+ private:
+  double k_, l0_;
+};
+
+// Torques k^a alpha_i about r_{i+1} on particles i and i+2 (thesis 2.2).
+class AngularSpring final : public ForceTerm {
+ public:
+  explicit AngularSpring(double k_a) : k_(k_a) {}
+  std::string name() const override { return "AngularSpring"; }
+  void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+ private:
+  double k_;
+};
+
+// F^e/N along the tangent on every particle.
+class DistributedEngine final : public ForceTerm {
+ public:
+  explicit DistributedEngine(double F_e) : F_(F_e) {}
+  std::string name() const override { return "DistributedEngine"; }
+  void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+ private:
+  double F_;
+};
+
+// F^e along the tangent on the trailing particle.
+class RearEngine final : public ForceTerm {
+ public:
+  explicit RearEngine(double F_e) : F_(F_e) {}
+  std::string name() const override { return "RearEngine"; }
+  void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+ private:
+  double F_;
+};
+
+// Segment-segment collisions between non-adjacent segments (thesis 2.2),
+// split (1-P), P over the segment ends. Needs ctx.grid.
+class SegmentContact final : public ForceTerm {
+ public:
+  SegmentContact(double k_c, double W, double box) : k_(k_c), W_(W), box_(box) {}
+  std::string name() const override { return "SegmentContact"; }
+  void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+ private:
+  double k_, W_, box_;
+};
+
+// Chapter 2 limiter: pushes r_i and r_{i+2} apart when closer than W.
+class BendingLimiter final : public ForceTerm {
+ public:
+  BendingLimiter(double k_c, double W) : k_(k_c), W_(W) {}
+  std::string name() const override { return "BendingLimiter"; }
+  void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+ private:
+  double k_, W_;
+};
+
+// Chapter 2 tangent: direction of -k^e (l_{i-1} + l_i), ends -k^e l_1, -k^e l_{N-1}.
+void compute_frames(const Population& pop, const Positions& r, int first, int last, Frames& out);
+
+// Anisotropic overdamped drag (thesis 2.2): v = (t.F/zeta^t) t + (n.F/zeta^n) n.
+class AnisotropicDrag {
+ public:
+  AnisotropicDrag(double zeta_t, double zeta_n) : inv_t_(1.0 / zeta_t), inv_n_(1.0 / zeta_n) {}
+  void velocity(const Frames& fr, const Positions& F, int row_first, int row_last, Positions& v) const;
+ private:
+  double inv_t_, inv_n_;
+};
+
+}  // namespace myxo

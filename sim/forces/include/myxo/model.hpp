@@ -1,0 +1,44 @@
+#pragma once
+// The right-hand side of thesis Eq. 2.1: positions -> forces -> velocities.
+// Holds the enabled force terms (a disabled term is not constructed and costs
+// nothing) and the broad phase. Work is spread over OpenMP threads by blocks of
+// whole cells; every cell's sum is computed in a fixed order, so the result is
+// bit-identical for any thread count.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "myxo/forces.hpp"
+#include "myxo/neighbour_grid.hpp"
+#include "myxo/params.hpp"
+
+namespace myxo {
+
+class Model {
+ public:
+  explicit Model(const ModelParams& params);
+
+  // dr/dt at positions r (one row per particle), for the topology and engine directions of pop.
+  void velocity(const Population& pop, const Positions& r, Positions& v);
+  // Total force per particle at r (excluding drag).
+  void forces(const Population& pop, const Positions& r, Positions& F);
+
+  const ModelParams& params() const { return p_; }
+  std::vector<std::string> term_names() const;
+  int evaluations() const { return evaluations_; }
+
+ private:
+  void prepare(const Population& pop, const Positions& r);
+  void accumulate(const Population& pop, const Positions& r, int first, int last);
+
+  ModelParams p_;
+  std::vector<std::unique_ptr<ForceTerm>> terms_;
+  AnisotropicDrag drag_;
+  bool contacts_;
+  NeighbourGrid grid_;
+  Frames frames_;
+  Positions F_;
+  int evaluations_ = 0;
+};
+
+}  // namespace myxo

@@ -1,0 +1,74 @@
+#include "myxo/model.hpp"
+
+#include <algorithm>
+
+namespace myxo {
+
+Model::Model(const ModelParams& params)
+    : p_(params), drag_(params.cell.zeta_t(), params.cell.zeta_n()), contacts_(params.contacts) {
+  const CellParams& c = p_.cell;
+  terms_.push_back(std::make_unique<LinearSpring>(c.k_l, c.l0()));
+  if (c.N >= 3 && c.k_a > 0) terms_.push_back(std::make_unique<AngularSpring>(c.k_a));
+  if (c.engine == EngineKind::Distributed)
+    terms_.push_back(std::make_unique<DistributedEngine>(c.F_e));
+  else
+    terms_.push_back(std::make_unique<RearEngine>(c.F_e));
+  if (contacts_) {
+    const double box = p_.domain.periodic ? p_.domain.side : 0.0;
+    terms_.push_back(std::make_unique<SegmentContact>(c.k_c, c.W, box));
+    if (p_.bending_limiter && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));
+  }
+}
+
+std::vector<std::string> Model::term_names() const {
+  std::vector<std::string> names;
+  for (const auto& t : terms_) names.push_back(t->name());
+  return names;
+}
+
+void Model::prepare(const Population& pop, const Positions& r) {
+  const auto n = r.rows();
+  if (F_.rows() != n) {
+    F_.resize(n, 2);
+    frames_.t.resize(n, 2);
+    frames_.n.resize(n, 2);
+  }
+  if (contacts_) grid_.build(pop, r, p_.cell.W, p_.domain.periodic ? p_.domain.side : 0.0);
+  ++evaluations_;
+}
+
+void Model::accumulate(const Population& pop, const Positions& r, int first, int last) {
+  const int N = pop.N;
+  compute_frames(pop, r, first, last, frames_);
+  F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
+  const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+  for (const auto& t : terms_) t->add(ctx, first, last, F_);
+}
+
+namespace {
+constexpr int kBlock = 32;  // cells per work item
+}
+
+void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
+  prepare(pop, r);
+  if (v.rows() != r.rows()) v.resize(r.rows(), 2);
+  const int cells = pop.cells(), N = pop.N;
+  const int blocks = (cells + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (int b = 0; b < blocks; ++b) {
+    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    accumulate(pop, r, first, last);
+    drag_.velocity(frames_, F_, first * N, last * N, v);
+  }
+}
+
+void Model::forces(const Population& pop, const Positions& r, Positions& F) {
+  prepare(pop, r);
+  const int cells = pop.cells();
+  const int blocks = (cells + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (int b = 0; b < blocks; ++b) accumulate(pop, r, b * kBlock, std::min(cells, (b + 1) * kBlock));
+  F = F_;
+}
+
+}  // namespace myxo

@@ -1,0 +1,70 @@
+#include "myxo/neighbour_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace myxo {
+
+void NeighbourGrid::build(const Population& pop, const Positions& r, double reach, double box) {
+  const int N = pop.N, cells = pop.cells();
+  spc_ = N - 1;
+  const int nseg = cells * spc_;
+  periodic_ = box > 0;
+  bin_x_.resize(nseg);
+  bin_y_.resize(nseg);
+  bin_of_.resize(nseg);
+
+  // Midpoints (wrapped into the box when periodic) and the longest segment.
+  std::vector<double> mx(nseg), my(nseg);
+  double longest = 0;
+  for (int c = 0; c < cells; ++c) {
+    for (int i = 0; i < spc_; ++i) {
+      const int p = c * N + i, s = c * spc_ + i;
+      const Eigen::Vector2d a = r.row(p), b = r.row(p + 1);
+      longest = std::max(longest, (b - a).squaredNorm());
+      double x = 0.5 * (a.x() + b.x()), y = 0.5 * (a.y() + b.y());
+      if (periodic_) {
+        x -= std::floor(x / box) * box;
+        y -= std::floor(y / box) * box;
+      }
+      mx[s] = x;
+      my[s] = y;
+    }
+  }
+  h_ = reach_ = std::sqrt(longest) + reach;
+  double x0 = 0, y0 = 0;
+  if (periodic_) {
+    nx_ = ny_ = std::max(1, static_cast<int>(std::floor(box / h_)));
+    if (nx_ < 3) nx_ = ny_ = 1;  // too small a box for a 3x3 stencil without repeats
+    h_ = box / nx_;
+  } else {
+    double x1 = 0, y1 = 0;
+    if (nseg > 0) {
+      x0 = *std::min_element(mx.begin(), mx.end());
+      x1 = *std::max_element(mx.begin(), mx.end());
+      y0 = *std::min_element(my.begin(), my.end());
+      y1 = *std::max_element(my.begin(), my.end());
+    }
+    // Cap the bin count at a few per segment: scattered cells must not allocate a huge grid.
+    const double cap = 4.0 * nseg + 16;
+    while (((x1 - x0) / h_ + 1) * ((y1 - y0) / h_ + 1) > cap) h_ *= 2;
+    nx_ = static_cast<int>((x1 - x0) / h_) + 1;
+    ny_ = static_cast<int>((y1 - y0) / h_) + 1;
+  }
+  const int nb = nx_ * ny_;
+  start_.assign(nb + 1, 0);
+  for (int s = 0; s < nseg; ++s) {
+    int bx = std::min(nx_ - 1, std::max(0, static_cast<int>((mx[s] - x0) / h_)));
+    int by = std::min(ny_ - 1, std::max(0, static_cast<int>((my[s] - y0) / h_)));
+    bin_x_[s] = bx;
+    bin_y_[s] = by;
+    bin_of_[s] = by * nx_ + bx;
+    ++start_[bin_of_[s] + 1];
+  }
+  for (int b = 0; b < nb; ++b) start_[b + 1] += start_[b];
+  sorted_.resize(nseg);
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (int s = 0; s < nseg; ++s) sorted_[fill[bin_of_[s]]++] = s;  // stable: ascending segment id per bin
+}
+
+}  // namespace myxo

@@ -1,0 +1,36 @@
+#pragma once
+// Initial configurations (thesis 2.3, 2.A, 4.2). None creates an overlap
+// (segments closer than W) that the first step would have to blow apart:
+// a placement that cannot be made without one throws std::runtime_error.
+#include <string>
+#include <vector>
+
+#include "myxo/frame.hpp"
+#include "myxo/params.hpp"
+#include "myxo/population.hpp"
+#include "myxo/rng.hpp"
+
+namespace myxo::init {
+
+// One straight cell, leading particle at the origin, gliding at angle `angle` (rad);
+// the trailing particle is offset sideways by offset_fraction * W (thesis 2.3).
+Population straight(const CellParams& cell, double offset_fraction, double angle);
+// Two cells with random orientations, leading particles uniform in a square of side `square`.
+Population two_random(const CellParams& cell, double square, Rng& rng);
+// `cells` straight cells at random positions in a periodic box of side `box`,
+// with random orientations (aligned = false) or all along x (aligned = true);
+// engine directions random.
+Population random(const CellParams& cell, int cells, double box, bool aligned, Rng& rng);
+// Aligned along x and densely packed in rows (thesis Fig 2.7, Ch 4): each row
+// shifted along x at random, each cell +x or -x at random.
+Population aligned_packed(const CellParams& cell, int cells, double box, Rng& rng);
+// Positions (m, row-major cells*N x 2) and directions from a file or a frame.
+Population from_positions(int N, const std::vector<double>& xy, const std::vector<int>& direction);
+Population from_frame(const Frame& frame);
+
+// The smallest distance between segments of different cells, or between
+// non-adjacent segments of one cell (minimum image when box > 0). For tests
+// and checks: O(segments) through a grid.
+double min_separation(const Population& pop, double box);
+
+}  // namespace myxo::init

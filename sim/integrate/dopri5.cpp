@@ -1,0 +1,87 @@
+// Dormand-Prince 5(4) (Dormand & Prince 1980; Hairer, Norsett & Wanner, Solving ODEs I, II.5),
+// first same as last, with absolute error control on positions.
+#include "myxo/dopri5.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace myxo {
+
+namespace {
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+// Error coefficients: b - b* (5th minus 4th order weights).
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+}  // namespace
+
+Dopri5::Dopri5(double atol, double max_step, double initial_step, double min_step)
+    : atol_(atol), max_step_(max_step), min_step_(min_step) {
+  h_ = std::min(initial_step, max_step);
+}
+
+double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
+  const auto rows = y.rows();
+  for (Positions* k : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_})
+    if (k->rows() != rows) k->resize(rows, 2);
+  if (!fsal_valid_) {
+    sys.rhs(t, y, k1_);
+    ++stats_.rhs_evaluations;
+    fsal_valid_ = true;
+  }
+  double h = std::min({h_, max_step_, h_max});
+  bool last_rejected = false;
+  for (;;) {
+    if (h < min_step_) {
+      std::ostringstream msg;
+      msg << "Dormand-Prince step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
+      throw IntegrationError(msg.str());
+    }
+    ytmp_ = y + h * a21 * k1_;
+    sys.rhs(t + c2 * h, ytmp_, k2_);
+    ytmp_ = y + h * (a31 * k1_ + a32 * k2_);
+    sys.rhs(t + c3 * h, ytmp_, k3_);
+    ytmp_ = y + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
+    sys.rhs(t + c4 * h, ytmp_, k4_);
+    ytmp_ = y + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
+    sys.rhs(t + c5 * h, ytmp_, k5_);
+    ytmp_ = y + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
+    sys.rhs(t + h, ytmp_, k6_);
+    ynew_ = y + h * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
+    sys.rhs(t + h, ynew_, k7_);
+    stats_.rhs_evaluations += 6;
+    ytmp_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
+    const double err = ytmp_.cwiseAbs().maxCoeff() / atol_;
+    if (std::isfinite(err) && err <= 1.0 && ynew_.allFinite()) {
+      ++stats_.accepted;
+      t += h;
+      y.swap(ynew_);
+      k1_.swap(k7_);
+      // Step size for next time (Hairer's safety factor 0.9, growth at most 5x, none after a rejection).
+      double fac = err > 0 ? 0.9 * std::pow(err, -0.2) : 5.0;
+      fac = std::min(last_rejected ? 1.0 : 5.0, std::max(0.2, fac));
+      h_ = std::min(max_step_, h * fac);
+      return h;
+    }
+    ++stats_.rejected;
+    last_rejected = true;
+    // A non-finite estimate is never accepted: shrink hard.
+    const double fac = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.1;
+    h *= fac;
+  }
+}
+
+std::unique_ptr<Integrator> make_integrator(const SolverParams& solver, double max_step) {
+  if (solver.integrator == "dopri5")
+    return std::make_unique<Dopri5>(solver.atol, max_step, solver.initial_step, solver.min_step);
+  throw std::invalid_argument("unknown integrator '" + solver.integrator + "'; allowed: dopri5");
+}
+
+}  // namespace myxo

@@ -1,0 +1,53 @@
+#pragma once
+// Integrators behind one interface. The state is one row per particle (m);
+// the system gives dr/dt. An integrator takes one accepted step at a time so
+// that events (reversals) can run between steps, as thesis 2.2 asks.
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "myxo/params.hpp"
+#include "myxo/population.hpp"
+
+namespace myxo {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual void rhs(double t, const Positions& y, Positions& dydt) = 0;
+};
+
+struct StepStats {
+  long accepted = 0, rejected = 0, rhs_evaluations = 0;
+};
+
+// Thrown when the integrator cannot continue (step below the floor, non-finite state).
+class IntegrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string name() const = 0;
+  // One accepted step from (t, y) of at most h_max; advances t and y and returns the step taken.
+  virtual double step(OdeSystem& sys, double& t, Positions& y, double h_max) = 0;
+  // Forget cached derivatives: call after the system changed discontinuously (an event).
+  virtual void reset() = 0;
+
+  double next_step() const { return h_; }
+  void set_next_step(double h) { h_ = h; }
+  const StepStats& stats() const { return stats_; }
+
+ protected:
+  double h_ = 1e-3;
+  StepStats stats_;
+};
+
+// "dopri5": Dormand-Prince 5(4) with absolute error control (max norm over
+// coordinates <= atol) and the thesis's maximum step. Throws std::invalid_argument
+// for an unknown name.
+std::unique_ptr<Integrator> make_integrator(const SolverParams& solver, double max_step);
+
+}  // namespace myxo

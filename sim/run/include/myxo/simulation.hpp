@@ -1,0 +1,68 @@
+#pragma once
+// One run: population + model + integrator + events. advance_to() steps until
+// the requested time exactly (the last step is clipped), running events after
+// every accepted step. Same parameters, seed and thread count: same trajectory
+// bit for bit.
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "myxo/frame.hpp"
+#include "myxo/integrator.hpp"
+#include "myxo/model.hpp"
+#include "myxo/params.hpp"
+#include "myxo/population.hpp"
+#include "myxo/reversals.hpp"
+#include "myxo/rng.hpp"
+
+namespace myxo {
+
+struct RunStats {
+  long accepted = 0, rejected = 0, rhs_evaluations = 0, reversals = 0;
+  double wall_seconds = 0;  // time spent in advance_to
+};
+
+// Everything beyond positions and directions needed to continue a run exactly.
+struct ResumeState {
+  double time = 0;
+  double next_step = 0;
+  uint64_t rng_state = 0;
+  std::vector<double> t_last_reversal, T_R;
+};
+
+class Simulation final : private OdeSystem {
+ public:
+  // threads <= 0: all cores. Positions are wrapped into a periodic box.
+  Simulation(const ModelParams& params, Population initial, uint64_t seed, int threads = 0);
+
+  void advance_to(double t_end);
+  double time() const { return t_; }
+  const Population& population() const { return pop_; }
+  const ModelParams& params() const { return params_; }
+  RunStats stats() const;
+  std::vector<std::string> force_terms() const { return model_.term_names(); }
+
+  // A frame of the current state; velocities computed only when asked for.
+  Frame frame(bool with_velocity);
+
+  ResumeState resume_state() const;
+  void restore(const ResumeState& s);  // positions/directions must already be in the population
+
+ private:
+  void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
+  void check_step(const Positions& before, double h);
+
+  ModelParams params_;
+  Population pop_;
+  Model model_;
+  std::unique_ptr<Integrator> integrator_;
+  Reversals reversals_;
+  Rng rng_;
+  int threads_;
+  double t_ = 0;
+  long reversal_count_ = 0;
+  double wall_ = 0;
+  Positions scratch_;
+};
+
+}  // namespace myxo
