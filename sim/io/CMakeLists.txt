@@ -1,3 +1,17 @@
-add_library(myxo_io INTERFACE)
-target_include_directories(myxo_io INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(myxo_io INTERFACE myxo_core)
+# Trajectory I/O: H5MD trajectory files (HDF5 C API) and CSV initial configurations.
+# FindHDF5 probes the C wrapper compiler with a C try_compile, so C must be enabled.
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_library(myxo_io STATIC
+  src/h5md.cpp
+  src/csv_cells.cpp)
+target_include_directories(myxo_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# HDF5 is PUBLIC so that tests (and tools) can inspect or craft files with the C API.
+if(TARGET HDF5::HDF5)
+  target_link_libraries(myxo_io PUBLIC myxo_core HDF5::HDF5)
+else()
+  target_include_directories(myxo_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+  target_compile_definitions(myxo_io PUBLIC ${HDF5_DEFINITIONS})
+  target_link_libraries(myxo_io PUBLIC myxo_core ${HDF5_C_LIBRARIES})
+endif()

@@ -1,0 +1,80 @@
+#pragma once
+// Trajectory files in H5MD 1.1 layout (HDF5). See docs/FORMAT.md for every path.
+// One writer appends frames and flushes after each, so a killed process leaves a
+// file that reads up to its last complete frame. Units: SI throughout.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "myxo/frame.hpp"
+
+namespace myxo {
+
+struct TrajectoryMeta {         // written once, at creation
+  int cells = 0, N = 0, dims = 2;
+  bool periodic = false; double box[3] = {0, 0, 0}; double width = 0.5e-6;
+  std::string scenario_text;    // the scenario TOML as run (after overrides)
+  std::string parameters_json;  // resolved SI parameters as JSON
+  std::string creator = "myxo", creator_version = "0.1.0";
+};
+
+struct Checkpoint {             // everything needed to resume exactly; overwritten at each frame
+  double time = 0; int64_t step = 0; double next_step_size = 0; uint64_t rng_state = 0;
+  std::vector<double> t_last_reversal, T_R;  // per cell
+  // positions and directions come from the last frame written (same time and step)
+};
+
+class TrajectoryWriter {
+ public:
+  // Create a new file. If it exists: replaced when overwrite, else std::runtime_error.
+  TrajectoryWriter(const std::string& path, const TrajectoryMeta&, bool overwrite = true);
+  // Open an existing file written by this class, drop frames with time > after_time
+  // (and the checkpoint if it is later than after_time), continue appending.
+  static TrajectoryWriter append(const std::string& path, double after_time);
+  // Same, and additionally check that the file's cells, N, dims, periodic, box match `expected`.
+  static TrajectoryWriter append(const std::string& path, double after_time, const TrajectoryMeta& expected);
+
+  // Append one frame (value datasets before step/time), then the checkpoint if given, then H5Fflush.
+  // The frame must match the meta (cells, N, dims, periodic, box, width) and carry the same
+  // optional fields as the first frame of the file. ck->time/step must equal f.time/step.
+  void write(const Frame& f, int64_t step, const Checkpoint* ck = nullptr);
+  const TrajectoryMeta& meta() const;
+  int frames() const;           // frames in the file so far
+  void close();                 // idempotent; write() after close() throws
+  ~TrajectoryWriter();
+  TrajectoryWriter(TrajectoryWriter&&) noexcept;
+  TrajectoryWriter& operator=(TrajectoryWriter&&) noexcept;
+  TrajectoryWriter(const TrajectoryWriter&) = delete;
+  TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+
+ private:
+  struct Impl;
+  explicit TrajectoryWriter(std::unique_ptr<Impl>);
+  std::unique_ptr<Impl> impl_;
+};
+
+class TrajectoryReader {
+ public:
+  // Throws std::runtime_error("<path>: not an H5MD myxo trajectory: ...") or "<path>: cannot open: ...".
+  explicit TrajectoryReader(const std::string& path);
+  const TrajectoryMeta& meta() const;
+  int frames() const;                  // number of complete frames (min over all dataset lengths)
+  std::vector<double> times() const;   // s, one per complete frame
+  std::vector<int64_t> steps() const;  // integration step, one per complete frame
+  Frame read(int index) const;         // index -1: last; includes optional fields that were stored
+  // True when a checkpoint exists and belongs to the last complete frame (same step and time).
+  bool has_checkpoint() const;
+  Checkpoint checkpoint() const;       // throws if !has_checkpoint()
+  ~TrajectoryReader();
+  TrajectoryReader(TrajectoryReader&&) noexcept;
+  TrajectoryReader& operator=(TrajectoryReader&&) noexcept;
+  TrajectoryReader(const TrajectoryReader&) = delete;
+  TrajectoryReader& operator=(const TrajectoryReader&) = delete;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace myxo
