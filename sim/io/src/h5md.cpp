@@ -41,6 +41,7 @@ class Id {
     if (id_ >= 0 && close_) close_(id_);
     id_ = H5I_INVALID_HID;
   }
+  hid_t release() { return std::exchange(id_, H5I_INVALID_HID); }  // caller closes
   hid_t get() const { return id_; }
   explicit operator bool() const { return id_ >= 0; }
 
@@ -564,9 +565,7 @@ struct TrajectoryWriter::Impl {
     segment_energy.reset();
     position = Series{};
     direction = Series{};
-    hid_t f = file.get();
-    file = Id{};  // do not close twice
-    herr_t rc2 = H5Fclose(f);
+    herr_t rc2 = H5Fclose(file.release());
     if (rc < 0 || rc2 < 0) ctx.fail_h5("cannot close trajectory");
   }
 
@@ -695,6 +694,14 @@ std::optional<Checkpoint> read_checkpoint(hid_t file, int cells, const Ctx& ctx)
   }
 }
 
+// Index of the frame (among the first n) that checkpoint `ck` belongs to, or -1.
+int find_frame(const std::vector<double>& times, const std::vector<int64_t>& steps, hsize_t n,
+               const Checkpoint& ck) {
+  for (hsize_t i = n; i-- > 0;)
+    if (times[i] == ck.time && steps[i] == ck.step) return static_cast<int>(i);
+  return -1;
+}
+
 Id open_file(const std::string& path, unsigned flags, const Ctx& ctx) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) ctx.fail("cannot open: no such file");
@@ -779,10 +786,12 @@ TrajectoryWriter TrajectoryWriter::append(const std::string& path, double after_
   for (Series* s : {&o.position, &o.direction}) truncate_series(*s, keep, w.ctx);
   for (auto* s : {&o.velocity, &o.cluster, &o.segment_energy})
     if (*s) truncate_series(**s, keep, w.ctx);
-  // The checkpoint is valid only for the last kept frame.
-  if (auto ck = read_checkpoint(f, w.meta.cells, w.ctx);
-      exists(f, kCheckpoint) && (!ck || keep == 0 || ck->step != steps[keep - 1] || ck->time != times[keep - 1]))
-    w.ctx.check(H5Ldelete(f, kCheckpoint, H5P_DEFAULT), "H5Ldelete checkpoint");
+  // The checkpoint is valid only while its frame is in the file.
+  if (exists(f, kCheckpoint)) {
+    auto ck = read_checkpoint(f, w.meta.cells, w.ctx);
+    if (!ck || find_frame(times, steps, keep, *ck) < 0)
+      w.ctx.check(H5Ldelete(f, kCheckpoint, H5P_DEFAULT), "H5Ldelete checkpoint");
+  }
   w.position = std::move(o.position);
   w.direction = std::move(o.direction);
   w.velocity = std::move(o.velocity);
@@ -849,7 +858,8 @@ struct TrajectoryReader::Impl {
   Opened el;
   std::vector<double> times;
   std::vector<int64_t> steps;
-  std::optional<Checkpoint> ck;  // only if it belongs to the last frame
+  std::optional<Checkpoint> ck;  // only if it belongs to a complete frame
+  int ck_frame = -1;
 };
 
 TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
@@ -862,7 +872,8 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_un
   r.times = read_column<double>(r.el.position.time, H5T_NATIVE_DOUBLE, r.el.frames, r.ctx);
   r.steps = read_column<int64_t>(r.el.position.step, H5T_NATIVE_INT64, r.el.frames, r.ctx);
   r.ck = read_checkpoint(r.file.get(), r.meta.cells, r.ctx);
-  if (r.ck && (r.times.empty() || r.ck->time != r.times.back() || r.ck->step != r.steps.back())) r.ck.reset();
+  if (r.ck) r.ck_frame = find_frame(r.times, r.steps, r.el.frames, *r.ck);
+  if (r.ck_frame < 0) r.ck.reset();
 }
 
 TrajectoryReader::~TrajectoryReader() = default;
@@ -914,8 +925,12 @@ Frame TrajectoryReader::read(int index) const {
 
 bool TrajectoryReader::has_checkpoint() const { return impl_->ck.has_value(); }
 Checkpoint TrajectoryReader::checkpoint() const {
-  if (!impl_->ck) throw std::runtime_error(impl_->ctx.path + ": no checkpoint for the last frame");
+  if (!impl_->ck) throw std::runtime_error(impl_->ctx.path + ": no checkpoint for a complete frame");
   return *impl_->ck;
+}
+int TrajectoryReader::checkpoint_frame() const {
+  if (!impl_->ck) throw std::runtime_error(impl_->ctx.path + ": no checkpoint for a complete frame");
+  return impl_->ck_frame;
 }
 
 }  // namespace myxo

@@ -22,15 +22,16 @@ struct TrajectoryMeta {         // written once, at creation
 struct Checkpoint {             // everything needed to resume exactly; overwritten at each frame
   double time = 0; int64_t step = 0; double next_step_size = 0; uint64_t rng_state = 0;
   std::vector<double> t_last_reversal, T_R;  // per cell
-  // positions and directions come from the last frame written (same time and step)
+  // positions and directions come from the frame with the same time and step (the last one written)
 };
 
 class TrajectoryWriter {
  public:
   // Create a new file. If it exists: replaced when overwrite, else std::runtime_error.
   TrajectoryWriter(const std::string& path, const TrajectoryMeta&, bool overwrite = true);
-  // Open an existing file written by this class, drop frames with time > after_time
-  // (and the checkpoint if it is later than after_time), continue appending.
+  // Open an existing file written by this class, drop frames with time > after_time (and the
+  // checkpoint if its frame was dropped), continue appending. Incomplete trailing frames of a
+  // killed run are dropped too.
   static TrajectoryWriter append(const std::string& path, double after_time);
   // Same, and additionally check that the file's cells, N, dims, periodic, box match `expected`.
   static TrajectoryWriter append(const std::string& path, double after_time, const TrajectoryMeta& expected);
@@ -63,9 +64,12 @@ class TrajectoryReader {
   std::vector<double> times() const;   // s, one per complete frame
   std::vector<int64_t> steps() const;  // integration step, one per complete frame
   Frame read(int index) const;         // index -1: last; includes optional fields that were stored
-  // True when a checkpoint exists and belongs to the last complete frame (same step and time).
+  // True when a checkpoint exists and belongs to a complete frame (same step and time); normally
+  // the last one. To resume: ck = checkpoint(); f = read(checkpoint_frame());
+  // TrajectoryWriter::append(path, ck.time) then continues from f and ck.
   bool has_checkpoint() const;
   Checkpoint checkpoint() const;       // throws if !has_checkpoint()
+  int checkpoint_frame() const;        // index of the checkpoint's frame; throws if !has_checkpoint()
   ~TrajectoryReader();
   TrajectoryReader(TrajectoryReader&&) noexcept;
   TrajectoryReader& operator=(TrajectoryReader&&) noexcept;
