@@ -338,8 +338,8 @@ Series create_series(hid_t file, const std::string& name, hid_t file_type, hid_t
   s.group = create_group(file, name, ctx);
   s.value = create_extensible(s.group.get(), "value", file_type, s.frame, 1, ctx);  // one frame per chunk
   if (unit) attr_string(s.value.get(), "unit", unit, ctx);
-  s.step = create_extensible(s.group.get(), "step", H5T_STD_I64LE, {}, 1024, ctx);
-  s.time = create_extensible(s.group.get(), "time", H5T_IEEE_F64LE, {}, 1024, ctx);
+  s.step = create_extensible(s.group.get(), "step", H5T_STD_I64LE, {}, 256, ctx);
+  s.time = create_extensible(s.group.get(), "time", H5T_IEEE_F64LE, {}, 256, ctx);
   attr_string(s.time.get(), "unit", "s", ctx);
   return s;
 }
