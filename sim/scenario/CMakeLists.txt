@@ -1,4 +1,7 @@
-# Scenario files (TOML, user units) -> Scenario (SI). Placeholder until implemented.
-add_library(myxo_scenario INTERFACE)
-target_include_directories(myxo_scenario INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(myxo_scenario INTERFACE myxo_core)
+# Scenario files (TOML, user units) -> Scenario (SI).
+find_package(tomlplusplus 3 REQUIRED)
+add_library(myxo_scenario STATIC src/scenario.cpp)
+target_include_directories(myxo_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(myxo_scenario PUBLIC myxo_core PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(myxo_scenario PRIVATE
+  MYXO_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -55,6 +55,13 @@ struct Scenario {
   OutputParams output;
   uint64_t seed = 1;
   int threads = 0;  // 0: all cores
+  // Bending stiffness B the file asked for (cell.bending), J*m; 0 if the file
+  // gave cell.k_angular instead. The caller converts B to model.cell.k_a with
+  // angular_stiffness_for_bending (calibration.hpp) before running.
+  double bending_B = 0;
+  // The scenario's TOML table after all overrides (init.file made absolute),
+  // serialised: exactly what was run. Parsing it again gives this Scenario.
+  std::string resolved_toml;
 };
 
 // Parses a scenario file. Throws ScenarioError.
@@ -63,11 +70,18 @@ Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& toml_text, const std::string& origin);
 // Applies "section.key=value" overrides (the CLI's --set), in user units,
 // with the same validation as the file. Throws ScenarioError.
+// An override of cell.bending / cell.k_angular (domain.side / domain.density)
+// replaces the other key of the pair.
 void apply_override(Scenario& s, const std::string& assignment);
+// Applies several overrides at once, validating only the end result (so
+// "init.kind=csv" and "init.file=x.csv" may be given together).
+void apply_overrides(Scenario& s, const std::vector<std::string>& assignments);
 // Re-validates the cross-key constraints (after overrides).
 void validate(const Scenario& s);
 // The directory holding the shipped scenarios (set at build time, overridable
 // by the MYXO_SCENARIOS environment variable).
 std::string scenarios_dir();
+// Every key the scenario schema knows, dotted ("cell.speed"), in schema order.
+std::vector<std::string> scenario_keys();
 
 }  // namespace myxo
