@@ -347,6 +347,7 @@ TEST_CASE("scenario: overrides change values, are validated and name --set") {
   CHECK(contains(override_error(s, "cell.engine=front"), "--set: cell.engine: \"front\" is not a known value"));
   CHECK(contains(override_error(s, "cell.speed"), "--set: \"cell.speed\": expected section.key=value"));
   CHECK(contains(override_error(s, "cell=3"), "--set: cell: is a table"));
+  CHECK(contains(override_error(s, "title=x"), "--set: title: unknown key (did you mean output.title?)"));
   CHECK(contains(override_error(s, "output.duration=0.01"), "--set: output.frame_interval"));
   // A failed override leaves the scenario unchanged.
   try {

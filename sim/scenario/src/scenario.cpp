@@ -172,7 +172,7 @@ std::string suggestion(std::string_view path) {
       std::string leaf = p.substr(dot + 1);
       std::string_view pv = path;
       auto pd = pv.rfind('.');
-      if (pd != std::string_view::npos && pv.substr(pd + 1) == leaf) {
+      if ((pd == std::string_view::npos ? pv : pv.substr(pd + 1)) == leaf) {
         best_d = 0;
         best = p;
       }
@@ -348,8 +348,9 @@ void validate_as(const Scenario& s, const std::string& o) {
   const DomainParams& d = s.model.domain;
   if (!(std::isfinite(d.side) && d.side >= 2 * c.L))
     fail(o, "domain.side",
-         fmt(to_um(d.side)) + " um is out of range (a cell must not touch its own image; with " +
-             std::to_string(s.init.cells) + " cells the side is sqrt(cells/density))",
+         fmt(to_um(d.side)) +
+             " um is out of range (a cell must not touch its own periodic image; from "
+             "domain.density the side is sqrt(init.cells/density))",
          allowed("domain.side"));
 
   const SolverParams& sv = s.model.solver;
