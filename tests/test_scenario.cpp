@@ -221,6 +221,9 @@ TEST_CASE("scenario: unknown keys and tables are errors naming file and key") {
   e = error_of("[output]\nspeed = 4\n");  // a key in the wrong table
   CHECK(contains(e, "output.speed: unknown key (did you mean cell.speed?)"));
 
+  e = error_of("\"cell.speed\" = 5\n");  // a quoted key is not a dotted key
+  CHECK(contains(e, "scenarios/x.toml: cell.speed: unknown key"));
+
   e = error_of("cell = 5\n");
   CHECK(contains(e, "scenarios/x.toml: cell: expected a table"));
 }

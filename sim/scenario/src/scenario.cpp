@@ -220,7 +220,9 @@ std::string describe(const toml::node& n) {
 void check_unknown(const toml::table& t, const std::string& origin, const std::string& prefix) {
   for (auto&& [k, v] : t) {
     std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    const Key* key = find_key(path);
+    // A quoted key containing a dot ("cell.speed" = 4) is not the dotted key.
+    const bool quoted_dot = k.str().find('.') != std::string_view::npos;
+    const Key* key = quoted_dot ? nullptr : find_key(path);
     if (key) {
       if (v.is_table() || v.is_array())
         fail(origin, path, "expected a " + std::string(key->type == Type::Float  ? "number"
@@ -231,7 +233,7 @@ void check_unknown(const toml::table& t, const std::string& origin, const std::s
              key->allowed);
       continue;
     }
-    if (prefix.empty() && is_table_name(path)) {
+    if (prefix.empty() && !quoted_dot && is_table_name(path)) {
       if (!v.is_table()) fail(origin, path, "expected a table, got " + describe(v), "[" + path + "]");
       check_unknown(*v.as_table(), origin, path);
       continue;

@@ -32,7 +32,7 @@ struct InitParams {
   double offset_fraction = 0.01;  // Straight: trailing particle offset as a fraction of W
   double square = 0.0;            // TwoRandom: side of the square for leading particles, m (0: L)
   double angle = 0.0;             // Straight: orientation of the cell axis, rad
-  bool random_direction = false;  // Aligned*: each cell +x or -x at random (else k^e random too)
+  bool random_direction = false;  // Aligned*: true: each cell heads +x or -x at random; false: all +x
   std::string file;               // H5md / Csv: path, relative to the scenario file
   int frame = -1;                 // H5md: frame index (-1: last)
 };
