@@ -15,6 +15,10 @@ class OdeSystem {
  public:
   virtual ~OdeSystem() = default;
   virtual void rhs(double t, const Positions& y, Positions& dydt) = 0;
+  // Rows per independent block (one cell's particles): the Jacobian is nearly
+  // block diagonal with blocks of block_rows() rows (x and y of each row).
+  // 0: no structure known.
+  virtual int block_rows() const { return 0; }
 };
 
 struct StepStats {

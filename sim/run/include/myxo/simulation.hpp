@@ -50,6 +50,7 @@ class Simulation final : private OdeSystem {
 
  private:
   void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
+  int block_rows() const override { return pop_.N; }
   void check_step(const Positions& before, double h);
 
   ModelParams params_;
