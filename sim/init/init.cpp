@@ -63,7 +63,9 @@ Population two_random(const CellParams& cell, double square, Rng& rng) {
   return pop;
 }
 
-Population random(const CellParams& cell, int cells, double box, bool aligned, Rng& rng) {
+Population random(const CellParams& cell, int cells, double box, bool aligned, Rng& rng, bool periodic) {
+  const double image = periodic ? box : 0.0;  // box used for minimum images
+  const double lo = periodic ? 0.0 : -0.5 * box;
   Population pop;
   pop.resize(cells, cell.N);
   const int N = cell.N, spc = N - 1;
@@ -81,7 +83,7 @@ Population random(const CellParams& cell, int cells, double box, bool aligned, R
   for (int c = 0; c < cells; ++c) {
     bool placed = false;
     for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
-      const Eigen::Vector2d centre(rng.uniform(0, box), rng.uniform(0, box));
+      const Eigen::Vector2d centre(rng.uniform(lo, lo + box), rng.uniform(lo, lo + box));
       const double th = aligned ? 0.0 : rng.uniform(0, 2 * M_PI);
       place_straight(pop, c, centre, Eigen::Vector2d(std::cos(th), std::sin(th)), cell.l0());
       bool ok = true;
@@ -94,7 +96,7 @@ Population random(const CellParams& cell, int cells, double box, bool aligned, R
             const auto& bin = bins[((by + dy + nb) % nb) * nb + (bx + dx + nb) % nb];
             for (int q : bin) {
               const int p = (q / spc) * N + q % spc;
-              const Eigen::Vector2d shift = periodic_shift(a1, pop.r.row(p).transpose(), box);
+              const Eigen::Vector2d shift = periodic_shift(a1, pop.r.row(p).transpose(), image);
               const ClosestPoints cp = closest_points(a1, b1, pop.r.row(p).transpose() + shift,
                                                       pop.r.row(p + 1).transpose() + shift);
               if (cp.dist2 < cell.W * cell.W) {
@@ -119,7 +121,7 @@ Population random(const CellParams& cell, int cells, double box, bool aligned, R
                                std::to_string(box * 1e6) + " um box (placed " + std::to_string(c) +
                                "); lower the density or use init.kind = \"aligned-packed\"");
   }
-  wrap_cells_into_box(pop, box);
+  wrap_cells_into_box(pop, image);
   return pop;
 }
 

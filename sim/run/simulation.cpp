@@ -22,7 +22,7 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
   reversals_.initialise(pop_, 0.0, rng_);
 }
 
-void Simulation::advance_to(double t_end) {
+void Simulation::advance_to(double t_end, const std::function<void(double)>& progress) {
   omp_set_num_threads(threads_);
   const auto start = std::chrono::steady_clock::now();
   const double box = params_.domain.periodic ? params_.domain.side : 0.0;
@@ -37,6 +37,7 @@ void Simulation::advance_to(double t_end) {
       integrator_->reset();  // the right-hand side changed: cached derivatives are stale
     }
     wrap_cells_into_box(pop_, box);  // whole-cell shifts: a symmetry of the equations
+    if (progress) progress(t_);
   }
   t_ = std::max(t_, t_end);
   wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -19,8 +19,9 @@ Population straight(const CellParams& cell, double offset_fraction, double angle
 Population two_random(const CellParams& cell, double square, Rng& rng);
 // `cells` straight cells at random positions in a periodic box of side `box`,
 // with random orientations (aligned = false) or all along x (aligned = true);
-// engine directions random.
-Population random(const CellParams& cell, int cells, double box, bool aligned, Rng& rng);
+// engine directions random. periodic = false: an open plane, cells placed in the
+// square [-box/2, box/2]^2 and tested for overlap without the periodic image.
+Population random(const CellParams& cell, int cells, double box, bool aligned, Rng& rng, bool periodic = true);
 // Aligned along x and densely packed in rows (thesis Fig 2.7, Ch 4): each row
 // shifted along x at random, each cell +x or -x at random.
 Population aligned_packed(const CellParams& cell, int cells, double box, Rng& rng);

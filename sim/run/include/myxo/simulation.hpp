@@ -4,6 +4,7 @@
 // every accepted step. Same parameters, seed and thread count: same trajectory
 // bit for bit.
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -35,7 +36,11 @@ class Simulation final : private OdeSystem {
   // threads <= 0: all cores. Positions are wrapped into a periodic box.
   Simulation(const ModelParams& params, Population initial, uint64_t seed, int threads = 0);
 
-  void advance_to(double t_end);
+  // progress (optional) is called after every accepted step with the current time.
+  void advance_to(double t_end, const std::function<void(double)>& progress = {});
+  // Drops the integrator's cached derivative so that the next step starts from
+  // the state alone: a run resumed from this point continues bit for bit.
+  void sync_point() { integrator_->reset(); }
   double time() const { return t_; }
   const Population& population() const { return pop_; }
   const ModelParams& params() const { return params_; }

@@ -1,0 +1,50 @@
+#pragma once
+// The pipeline from a scenario to outputs: scenario -> model parameters and an
+// initial population -> simulation -> frames at fixed simulated times, handed
+// to sinks (trajectory file, movie, analysis). Nothing here draws or encodes.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "myxo/frame.hpp"
+#include "myxo/scenario.hpp"
+#include "myxo/simulation.hpp"
+
+namespace myxo {
+
+// SI model parameters of a scenario (bending B converted to k^a by the cantilever calibration).
+ModelParams resolve_model(const Scenario& s);
+// The scenario's initial configuration. Throws std::runtime_error naming the file for file inits.
+Population initial_population(const Scenario& s, const ModelParams& m);
+
+// Which optional fields the sinks need in every frame.
+struct FrameNeeds {
+  bool velocity = false;
+};
+
+struct RunOptions {
+  std::string trajectory;  // H5MD path to write ("" for none)
+  std::string summary;     // summary.json path ("" for none)
+  bool resume = false;     // continue the trajectory from its last checkpoint
+  FrameNeeds needs;
+  // Called after each frame with (frame, progress in [0,1]); may throw to abort.
+  std::function<void(const Frame&, const Simulation&)> on_frame;
+};
+
+struct RunResult {
+  RunStats stats;
+  int frames = 0;
+  double simulated = 0;  // s
+  bool resumed = false;
+};
+
+// Runs the scenario to output.duration, emitting a frame at t = 0 and every
+// output.frame_interval. Writes the trajectory (flushed after every frame, with
+// a checkpoint so an interrupted run can resume) and the summary.
+RunResult run_scenario(const Scenario& s, const RunOptions& opt);
+
+// JSON text of the run summary: scenario, SI parameters, counts, timings.
+std::string summary_json(const Scenario& s, const ModelParams& m, const RunResult& r,
+                         const std::vector<std::string>& force_terms, const std::string& status);
+
+}  // namespace myxo

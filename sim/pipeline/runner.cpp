@@ -1,0 +1,150 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "myxo/h5md.hpp"
+#include "myxo/init.hpp"
+#include "myxo/pipeline.hpp"
+#include "myxo/units.hpp"
+
+namespace myxo {
+
+namespace {
+
+TrajectoryMeta make_meta(const Scenario& s, const ModelParams& m, int cells, const std::string& params_json) {
+  TrajectoryMeta meta;
+  meta.cells = cells;
+  meta.N = m.cell.N;
+  meta.dims = 2;
+  meta.periodic = m.domain.periodic;
+  if (meta.periodic) meta.box[0] = meta.box[1] = m.domain.side;
+  meta.width = m.cell.W;
+  meta.scenario_text = s.resolved_toml;
+  meta.parameters_json = params_json;
+  return meta;
+}
+
+nlohmann::json params_json(const ModelParams& m) {
+  const CellParams& c = m.cell;
+  return {
+      {"units", "SI (m, s, N)"},
+      {"cell", {{"L", c.L}, {"W", c.W}, {"N", c.N}, {"l0", c.l0()}, {"k_l", c.k_l}, {"k_a", c.k_a},
+                {"k_c", c.k_c}, {"F_e", c.F_e}, {"v_b", c.v_b}, {"zeta_t", c.zeta_t()}, {"zeta_n", c.zeta_n()},
+                {"engine", c.engine == EngineKind::Rear ? "rear" : "distributed"}}},
+      {"reversal", {{"enabled", m.reversal.enabled}, {"mean", m.reversal.mean}, {"sd", m.reversal.sd}}},
+      {"domain", {{"periodic", m.domain.periodic}, {"side", m.domain.side}}},
+      {"contacts", {{"enabled", m.contacts}, {"bending_limiter", m.bending_limiter}}},
+      {"solver", {{"integrator", m.solver.integrator}, {"atol", m.solver.atol}, {"max_step", m.max_step()},
+                  {"initial_step", m.solver.initial_step}, {"min_step", m.solver.min_step}}},
+  };
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text << "\n";
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);  // atomic: a reader never sees half a summary
+}
+
+}  // namespace
+
+std::string summary_json(const Scenario& s, const ModelParams& m, const RunResult& r,
+                         const std::vector<std::string>& force_terms, const std::string& status) {
+  const double sim_min = r.simulated / 60.0;
+  nlohmann::json j = {
+      {"myxo_version", "0.1.0"},
+      {"status", status},
+      {"scenario", {{"name", s.name}, {"description", s.description}, {"source", s.source}, {"seed", s.seed},
+                    {"threads", s.threads}}},
+      {"parameters", params_json(m)},
+      {"force_terms", force_terms},
+      {"counts", {{"accepted_steps", r.stats.accepted}, {"rejected_steps", r.stats.rejected},
+                  {"rhs_evaluations", r.stats.rhs_evaluations}, {"reversals", r.stats.reversals},
+                  {"frames", r.frames}}},
+      {"timing", {{"simulated_s", r.simulated}, {"wall_s", r.stats.wall_seconds},
+                  {"wall_s_per_simulated_min", sim_min > 0 ? r.stats.wall_seconds / sim_min : 0.0},
+                  {"resumed", r.resumed}}},
+  };
+  return j.dump(2);
+}
+
+RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
+  const ModelParams m = resolve_model(s);
+  RunResult result;
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<TrajectoryWriter> writer;
+  const double interval = s.output.frame_interval, duration = s.output.duration;
+  const std::string pjson = params_json(m).dump();
+  long next_frame = 0;
+  int64_t step_base = 0;  // accepted steps before a resume
+
+  if (opt.resume && !opt.trajectory.empty() && std::filesystem::exists(opt.trajectory)) {
+    ResumeState rs;
+    Population pop;
+    int ck_frame = 0;
+    {
+      const TrajectoryReader reader(opt.trajectory);
+      if (!reader.has_checkpoint())
+        throw std::runtime_error(opt.trajectory + ": no checkpoint to resume from; run without --resume");
+      if (reader.meta().scenario_text != s.resolved_toml)
+        throw std::runtime_error(opt.trajectory +
+                                 ": was written by a different scenario (or other --set values); cannot resume");
+      const Checkpoint ck = reader.checkpoint();
+      ck_frame = reader.checkpoint_frame();
+      pop = init::from_frame(reader.read(ck_frame));
+      rs = {ck.time, ck.next_step_size, ck.rng_state, ck.t_last_reversal, ck.T_R};
+      result.frames = ck_frame + 1;
+      step_base = ck.step;
+    }
+    sim = std::make_unique<Simulation>(m, std::move(pop), s.seed, s.threads);
+    sim->restore(rs);
+    writer = std::make_unique<TrajectoryWriter>(
+        TrajectoryWriter::append(opt.trajectory, rs.time, make_meta(s, m, sim->population().cells(), pjson)));
+    next_frame = ck_frame + 1;
+    result.resumed = true;
+  } else {
+    sim = std::make_unique<Simulation>(m, initial_population(s, m), s.seed, s.threads);
+    if (!opt.trajectory.empty())
+      writer = std::make_unique<TrajectoryWriter>(opt.trajectory, make_meta(s, m, sim->population().cells(), pjson));
+  }
+
+  const long last = static_cast<long>(std::floor(duration / interval + 1e-9));
+  auto frame_time = [&](long k) { return k > last ? duration : k * interval; };
+  const long total = last + (frame_time(last) < duration - 1e-9 ? 1 : 0);
+  int64_t steps_at_frame = 0;
+  for (long k = next_frame; k <= total; ++k) {
+    const double t = frame_time(k);
+    sim->advance_to(t);
+    sim->sync_point();
+    const Frame f = sim->frame(opt.needs.velocity);
+    result.stats = sim->stats();
+    steps_at_frame = step_base + result.stats.accepted;
+    if (writer) {
+      const ResumeState rs = sim->resume_state();
+      Checkpoint ck;
+      ck.time = rs.time;
+      ck.step = steps_at_frame;
+      ck.next_step_size = rs.next_step;
+      ck.rng_state = rs.rng_state;
+      ck.t_last_reversal = rs.t_last_reversal;
+      ck.T_R = rs.T_R;
+      writer->write(f, steps_at_frame, &ck);
+    }
+    ++result.frames;
+    result.simulated = sim->time();
+    if (!opt.summary.empty())
+      write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), k == total ? "complete" : "running"));
+    if (opt.on_frame) opt.on_frame(f, *sim);
+  }
+  if (writer) writer->close();
+  return result;
+}
+
+}  // namespace myxo
