@@ -49,6 +49,8 @@ struct Renderer::Impl {
   int samples = 1;
   cv::Mat out;
   SceneData scene;
+  Camera last_cam;
+  float last_vp[4] = {0, 0, 1, 1};
 
   explicit Impl(const RenderOptions& o) : opt(o), ctx(o.width, o.height) {
     cells.create();
@@ -139,6 +141,8 @@ struct Renderer::Impl {
     else cam = make_front(scene.bounds, 2 * R, L.plot.width, L.plot.height);
     if (opt.view != View::Top) sort_back_to_front(scene, cam, opt.view == View::Front);
     cells.upload(scene.positions, scene.colours, scene.instances);
+    last_cam = cam;
+    std::copy(vp, vp + 4, last_vp);
 
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, W, H);
@@ -170,7 +174,9 @@ struct Renderer::Impl {
       cv::Point2d a = to_px(box.x0, box.y0), b = to_px(box.x1, box.y1);
       glScissor(static_cast<GLint>(std::lround(a.x)), static_cast<GLint>(std::lround(a.y)),
                 static_cast<GLsizei>(std::lround(b.x - a.x)), static_cast<GLsizei>(std::lround(b.y - a.y)));
-      glClearColor(kBoxGL[0], kBoxGL[1], kBoxGL[2], 1);
+      // White single cells (cluster colouring) need a tinted domain to show.
+      if (opt.colouring == Colouring::Cluster) glClearColor(0.87f, 0.88f, 0.90f, 1);
+      else glClearColor(kBoxGL[0], kBoxGL[1], kBoxGL[2], 1);
       glClear(GL_COLOR_BUFFER_BIT);
       glScissor(static_cast<GLint>(vp[0]), static_cast<GLint>(vp[1]), L.plot.width, L.plot.height);
       fp.pad = static_cast<float>(R + 2 * cam.um_per_px);
@@ -211,6 +217,16 @@ struct Renderer::Impl {
     return out;
   }
 };
+
+cv::Point2d Renderer::world_to_pixel(double x_m, double y_m, double z_m) const {
+  const auto& c = impl_->last_cam;
+  const float* vp = impl_->last_vp;
+  Eigen::Vector4f q = c.view_proj * Eigen::Vector4f(static_cast<float>(x_m * 1e6), static_cast<float>(y_m * 1e6),
+                                                    static_cast<float>(z_m * 1e6), 1.0f);
+  const double nx = q.x() / q.w(), ny = q.y() / q.w();
+  const double gx = vp[0] + (nx + 1) * 0.5 * vp[2], gy = vp[1] + (ny + 1) * 0.5 * vp[3];
+  return {gx, impl_->opt.height - gy};
+}
 
 Renderer::Renderer(const RenderOptions& o) : impl_(std::make_unique<Impl>(o)) {}
 Renderer::~Renderer() = default;

@@ -51,6 +51,9 @@ class Renderer {  // owns an OSMesa context; not copyable
   // the colouring needs. The returned image stays valid until the next draw.
   const cv::Mat& draw(const Frame&);
   const RenderOptions& options() const;
+  // Image pixel (x right, y down; pixel centres at .5) where world point
+  // (x, y) m at height z m lands in the last drawn frame (any view).
+  cv::Point2d world_to_pixel(double x_m, double y_m, double z_m = 0) const;
 
  private:
   struct Impl;
