@@ -1,1 +1,4 @@
-# The myxo executable: placeholder until implemented.
+# The one executable, `myxo`, with CLI11 subcommands.
+find_package(CLI11 REQUIRED)
+add_executable(myxo main.cpp commands.cpp progress.cpp)
+target_link_libraries(myxo PRIVATE myxo_pipeline myxo_render CLI11::CLI11)

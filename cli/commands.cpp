@@ -1,0 +1,219 @@
+#include "commands.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+#include "myxo/calibration.hpp"
+#include "myxo/h5md.hpp"
+#include "myxo/pipeline.hpp"
+#include "myxo/render.hpp"
+#include "myxo/units.hpp"
+#include "progress.hpp"
+
+namespace fs = std::filesystem;
+
+namespace myxo::cli {
+
+namespace {
+
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+Scenario load(const ScenarioArgs& a) {
+  Scenario s = load_scenario(a.scenario);
+  if (!a.sets.empty()) apply_overrides(s, a.sets);
+  if (a.threads >= 0) s.threads = a.threads;
+  return s;
+}
+
+render::RenderOptions render_options(const Scenario& s, const RenderArgs& r) {
+  render::RenderOptions o;
+  o.width = s.output.width;
+  o.height = s.output.height;
+  o.colouring = render::parse_colouring(r.colouring.empty() ? s.output.colouring : r.colouring);
+  o.view = render::parse_view(r.view);
+  o.samples = r.samples;
+  o.title = s.output.title;
+  o.furniture = !r.no_furniture;
+  if (!s.model.domain.periodic) o.extent_m = s.model.domain.side;
+  return o;
+}
+
+void check_renderable(const render::RenderOptions& o) {
+  const render::Needs n = render::needs(o.colouring);
+  if (n.cluster || n.segment_energy)
+    throw std::runtime_error("colouring '" + render::to_string(o.colouring) +
+                             "' needs " + (n.cluster ? "cluster tracking" : "strain energies") +
+                             ", which simulations do not compute yet; use plain, speed or orientation");
+}
+
+void ensure_parent(const std::string& path) {
+  const fs::path p = fs::path(path).parent_path();
+  if (!p.empty()) fs::create_directories(p);
+}
+
+void print_stats(const Scenario& s, const RunResult& r) {
+  const double sim_min = r.simulated / 60.0;
+  std::printf("%s: %.2f simulated min in %.1f s wall (%.2f s per simulated min); %ld accepted, %ld rejected steps, "
+              "%ld rhs evaluations, %ld reversals, %d frames\n",
+              s.name.c_str(), sim_min, r.stats.wall_seconds, sim_min > 0 ? r.stats.wall_seconds / sim_min : 0.0,
+              r.stats.accepted, r.stats.rejected, r.stats.rhs_evaluations, r.stats.reversals, r.frames);
+}
+
+// Runs a scenario with a progress bar and clean stop on SIGINT/SIGTERM.
+RunResult run_with_progress(const Scenario& s, RunOptions opt) {
+  install_interrupt_handler();
+  Progress bar(s.output.duration, s.name);
+  auto user = opt.on_frame;
+  opt.on_frame = [&](const Frame& f, const Simulation& sim) {
+    if (user) user(f, sim);
+    bar.update(f.time);
+    if (interrupted()) throw Interrupted();
+  };
+  RunResult r = run_scenario(s, opt);
+  bar.finish();
+  return r;
+}
+
+}  // namespace
+
+int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool no_velocity) {
+  const Scenario s = load(a);
+  fs::create_directories(out_dir);
+  RunOptions opt;
+  opt.trajectory = (fs::path(out_dir) / "trajectory.h5").string();
+  opt.summary = (fs::path(out_dir) / "summary.json").string();
+  opt.resume = resume;
+  opt.needs.velocity = !no_velocity;
+  {
+    std::ofstream(fs::path(out_dir) / "scenario.toml") << s.resolved_toml;
+  }
+  try {
+    const RunResult r = run_with_progress(s, opt);
+    print_stats(s, r);
+    std::printf("wrote %s and %s\n", opt.trajectory.c_str(), opt.summary.c_str());
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "\nmyxo: interrupted; %s holds every finished frame; continue with --resume\n",
+                 opt.trajectory.c_str());
+    return 130;
+  }
+  return 0;
+}
+
+int cmd_movie(const ScenarioArgs& a, const RenderArgs& ra, const std::string& out_arg, const std::string& trajectory) {
+  const Scenario s = load(a);
+  const std::string out = out_arg.empty() ? s.name + ".mp4" : out_arg;
+  const render::RenderOptions ro = render_options(s, ra);
+  check_renderable(ro);
+  ensure_parent(out);
+  render::Renderer renderer(ro);
+  render::VideoWriter video(out, s.output.fps, cv::Size(ro.width, ro.height));
+  RunOptions opt;
+  opt.trajectory = trajectory;
+  opt.needs.velocity = render::needs(ro.colouring).velocity;
+  opt.on_frame = [&](const Frame& f, const Simulation&) { video.write(renderer.draw(f)); };
+  int code = 0;
+  RunResult r;
+  try {
+    r = run_with_progress(s, opt);
+    print_stats(s, r);
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "\nmyxo: interrupted; the movie holds the frames made so far\n");
+    code = 130;
+  }
+  video.close();
+  std::printf("wrote %s (%d frames, %.1f s at %.0f fps)\n", out.c_str(), video.frames(), video.frames() / s.output.fps,
+              s.output.fps);
+  return code;
+}
+
+int cmd_render(const std::string& trajectory, const RenderArgs& ra, const std::string& out, double fps,
+               double still_time_min) {
+  const TrajectoryReader reader(trajectory);
+  Scenario s;  // output settings from the scenario stored in the file, when it parses
+  try {
+    s = parse_scenario(reader.meta().scenario_text, trajectory + ":/parameters/scenario");
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "myxo: note: stored scenario not usable (%s); using default output settings\n", e.what());
+  }
+  const render::RenderOptions ro = render_options(s, ra);
+  check_renderable(ro);
+  render::Renderer renderer(ro);
+  ensure_parent(out);
+  if (still_time_min >= 0) {  // one still image
+    const std::vector<double> times = reader.times();
+    if (times.empty()) throw std::runtime_error(trajectory + ": no frames");
+    const double t = still_time_min * units::minute;
+    const auto best = std::min_element(times.begin(), times.end(),
+                                       [t](double x, double y) { return std::abs(x - t) < std::abs(y - t); });
+    const int index = static_cast<int>(best - times.begin());
+    render::write_png(out, renderer.draw(reader.read(index)));
+    std::printf("wrote %s (frame %d at %.2f min)\n", out.c_str(), index, times[index] / 60.0);
+    return 0;
+  }
+  install_interrupt_handler();
+  render::VideoWriter video(out, fps > 0 ? fps : s.output.fps, cv::Size(ro.width, ro.height));
+  const int n = reader.frames();
+  Progress bar(n, "render");
+  for (int i = 0; i < n && !interrupted(); ++i) {
+    video.write(renderer.draw(reader.read(i)));
+    bar.update(i + 1);
+  }
+  bar.finish();
+  video.close();
+  std::printf("wrote %s (%d frames)\n", out.c_str(), video.frames());
+  return interrupted() ? 130 : 0;
+}
+
+int cmd_calibrate(double k_a, int particles, double length_um, double width_um, double k_linear) {
+  CellParams cell;
+  cell.N = particles;
+  cell.L = length_um * units::um;
+  cell.W = width_um * units::um;
+  cell.k_l = k_linear;
+  const CantileverResult r = calibrate_bending(cell, k_a);
+  std::printf("k^a = %.4g N*m  ->  B = %.4g J*m   (tip force %.4g pN, deflection %.4g um; cantilever of thesis 2.2, "
+              "particles 0-1 clamped)\n",
+              k_a, r.B, units::to_pN(r.force), units::to_um(r.deflection));
+  return 0;
+}
+
+int cmd_list() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(scenarios_dir()))
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  // Natural order: movie-2.9 before movie-2.10.
+  auto key = [](const fs::path& p) {
+    std::string s = p.stem().string(), out;
+    for (size_t i = 0; i < s.size();) {
+      if (std::isdigit(static_cast<unsigned char>(s[i]))) {
+        size_t j = i;
+        while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
+        out += std::string(8 - std::min<size_t>(8, j - i), '0') + s.substr(i, j - i);
+        i = j;
+      } else {
+        out += s[i++];
+      }
+    }
+    return out;
+  };
+  std::sort(files.begin(), files.end(), [&](const fs::path& x, const fs::path& y) { return key(x) < key(y); });
+  for (const auto& f : files) {
+    try {
+      const Scenario s = load_scenario(f.string());
+      std::printf("%-14s %s\n", f.stem().string().c_str(), s.description.c_str());
+    } catch (const std::exception& e) {
+      std::printf("%-14s (invalid: %s)\n", f.stem().string().c_str(), e.what());
+    }
+  }
+  return 0;
+}
+
+}  // namespace myxo::cli

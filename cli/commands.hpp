@@ -1,0 +1,27 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace myxo::cli {
+
+struct ScenarioArgs {
+  std::string scenario = "demo";
+  std::vector<std::string> sets;
+  int threads = -1;  // -1: as the scenario says
+};
+
+struct RenderArgs {
+  std::string colouring;  // "" : the scenario's
+  std::string view = "top";
+  int samples = 4;
+  bool no_furniture = false;
+};
+
+int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool no_velocity);
+int cmd_movie(const ScenarioArgs& a, const RenderArgs& r, const std::string& out, const std::string& trajectory);
+int cmd_render(const std::string& trajectory, const RenderArgs& r, const std::string& out, double fps,
+               double still_time_min);
+int cmd_calibrate(double k_a, int particles, double length_um, double width_um, double k_linear);
+int cmd_list();
+
+}  // namespace myxo::cli

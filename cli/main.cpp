@@ -1,0 +1,93 @@
+// myxo: headless simulator and movie generator for gliding myxobacteria.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "myxo/scenario.hpp"
+
+namespace {
+
+void add_scenario_args(CLI::App* cmd, myxo::cli::ScenarioArgs& a) {
+  cmd->add_option("scenario", a.scenario, "scenario file or shipped name (see `myxo list`)")->capture_default_str();
+  cmd->add_option("--set", a.sets, "override a scenario value, section.key=value in the file's units (repeatable)");
+  cmd->add_option("--threads", a.threads, "worker threads (0: all cores; default: the scenario's)");
+}
+
+void add_render_args(CLI::App* cmd, myxo::cli::RenderArgs& r) {
+  cmd->add_option("--colouring", r.colouring, "plain | speed | strain | cluster | orientation (default: the scenario's)");
+  cmd->add_option("--view", r.view, "top | perspective | front")->capture_default_str();
+  cmd->add_option("--samples", r.samples, "multisample antialiasing samples (1-4)")->capture_default_str();
+  cmd->add_flag("--no-furniture", r.no_furniture, "no time stamp, scale bar, colour bar or title");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"myxo: simulate gliding myxobacteria (mass-spring rods) and make movies, headless"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "myxo 0.1.0");
+
+  myxo::cli::ScenarioArgs run_args, movie_args;
+  myxo::cli::RenderArgs movie_render, render_render;
+  std::string run_out = "out", movie_out, movie_traj, render_in, render_out;
+  bool resume = false, no_velocity = false;
+  double render_fps = 0, still = -1, ka = 0, length = 5.0, width = 0.5, k_linear = 1e-2;
+  int particles = 10;
+
+  auto* run = app.add_subcommand("run", "simulate a scenario: trajectory.h5 + summary.json in --out");
+  add_scenario_args(run, run_args);
+  run->add_option("--out", run_out, "output directory")->capture_default_str();
+  run->add_flag("--resume", resume, "continue an interrupted run from its trajectory's last checkpoint");
+  run->add_flag("--no-velocity", no_velocity, "do not store particle velocities (smaller file; no speed colouring)");
+
+  auto* movie = app.add_subcommand("movie", "simulate and render in one pass to a movie (.mp4, .avi or png%05d)");
+  add_scenario_args(movie, movie_args);
+  add_render_args(movie, movie_render);
+  movie->add_option("--out", movie_out, "movie file (default: <scenario>.mp4)");
+  movie->add_option("--trajectory", movie_traj, "also write the trajectory to this .h5 file");
+
+  auto* render = app.add_subcommand("render", "render a trajectory file to a movie, or one frame to PNG");
+  render->add_option("trajectory", render_in, "H5MD trajectory written by myxo")->required()->check(CLI::ExistingFile);
+  add_render_args(render, render_render);
+  render->add_option("--out", render_out, "movie file, or PNG with --frame")->required();
+  render->add_option("--fps", render_fps, "frames per second (default: the stored scenario's)");
+  render->add_option("--frame", still, "render the frame nearest this simulated time (min) to a PNG still");
+
+  auto* cal = app.add_subcommand("calibrate-bending", "bending stiffness B (J*m) of k^a by the cantilever of thesis 2.2");
+  cal->add_option("--ka", ka, "angular spring stiffness k^a (N*m)")->required()->check(CLI::PositiveNumber);
+  cal->add_option("--particles", particles, "particles per cell N")->capture_default_str()->check(CLI::Range(3, 100));
+  cal->add_option("--length", length, "cell length L (um)")->capture_default_str()->check(CLI::PositiveNumber);
+  cal->add_option("--width", width, "cell width W (um)")->capture_default_str()->check(CLI::PositiveNumber);
+  cal->add_option("--k-linear", k_linear, "linear spring stiffness (N/m)")->capture_default_str()->check(CLI::PositiveNumber);
+
+  auto* list = app.add_subcommand("list", "list the shipped scenarios with their descriptions");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    if (*run) return myxo::cli::cmd_run(run_args, run_out, resume, no_velocity);
+    if (*movie) return myxo::cli::cmd_movie(movie_args, movie_render, movie_out, movie_traj);
+    if (*render) return myxo::cli::cmd_render(render_in, render_render, render_out, render_fps, still);
+    if (*cal) return myxo::cli::cmd_calibrate(ka, particles, length, width, k_linear);
+    if (*list) return myxo::cli::cmd_list();
+  } catch (const myxo::ScenarioError& e) {
+    std::fprintf(stderr, "myxo: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "myxo: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "myxo: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

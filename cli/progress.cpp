@@ -1,0 +1,50 @@
+#include "progress.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+namespace myxo::cli {
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+void on_signal(int) { g_interrupted = true; }
+}  // namespace
+
+bool interrupted() { return g_interrupted; }
+
+void install_interrupt_handler() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+Progress::Progress(double t_end_s, std::string label)
+    : t_end_(t_end_s), label_(std::move(label)), tty_(isatty(STDERR_FILENO) == 1) {
+  start_ = last_ = std::chrono::steady_clock::now();
+}
+
+void Progress::update(double t) {
+  if (!tty_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::milliseconds(200)) return;
+  last_ = now;
+  const double wall = std::chrono::duration<double>(now - start_).count();
+  const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
+  const double rate = wall > 0 ? (t / 60.0) / wall : 0.0;  // simulated min per wall s
+  const double eta = rate > 0 ? (t_end_ - t) / 60.0 / rate : 0.0;
+  constexpr int width = 30;
+  const int filled = static_cast<int>(frac * width + 0.5);
+  std::string bar(filled, '#');
+  bar.resize(width, ' ');
+  std::fprintf(stderr, "\r%s [%s] %6.1f/%.1f min  %.2f sim-min/s  ETA %d:%02d ", label_.c_str(), bar.c_str(),
+               t / 60.0, t_end_ / 60.0, rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  if (tty_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace myxo::cli

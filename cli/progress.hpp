@@ -1,0 +1,25 @@
+#pragma once
+// A one-line progress bar on a terminal (stderr); silent when stderr is not a terminal.
+#include <chrono>
+#include <string>
+
+namespace myxo::cli {
+
+class Progress {
+ public:
+  Progress(double t_end_s, std::string label);
+  void update(double t_s);  // throttled to a few redraws per second
+  void finish();
+
+ private:
+  double t_end_;
+  std::string label_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+// Set by SIGINT/SIGTERM; long loops check it and stop cleanly.
+bool interrupted();
+void install_interrupt_handler();
+
+}  // namespace myxo::cli
