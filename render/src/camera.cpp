@@ -54,11 +54,12 @@ Camera make_top(const Bounds& b, int vp_w, int vp_h) {
   double hw = 0.5 * b.w(), hh = 0.5 * b.h();
   if (hw / hh < aspect) hw = hh * aspect; else hh = hw / aspect;
   c.visible = {b.cx() - hw, b.cx() + hw, b.cy() - hh, b.cy() + hh};
-  c.view_proj = ortho(static_cast<float>(c.visible.x0), static_cast<float>(c.visible.x1),
-                      static_cast<float>(c.visible.y0), static_cast<float>(c.visible.y1), -100, 100) *
-                look_at(V3(0, 0, 50), V3(0, 0, 0), V3(0, 1, 0));
+  M4 proj = ortho(static_cast<float>(c.visible.x0), static_cast<float>(c.visible.x1),
+                  static_cast<float>(c.visible.y0), static_cast<float>(c.visible.y1), -100, 100);
+  c.view = look_at(V3(0, 0, 50), V3(0, 0, 0), V3(0, 1, 0));
+  c.view_proj = proj * c.view;
+  c.proj_y = proj(1, 1);
   c.um_per_px = 2 * hw / vp_w;
-  c.px0 = static_cast<float>(c.um_per_px);
   c.eye = V3(static_cast<float>(b.cx()), static_cast<float>(b.cy()), 50);
   finish(c);
   return c;
@@ -98,7 +99,8 @@ Camera make_perspective(const Bounds& b, double height_um, int vp_w, int vp_h) {
   }
   c.view_proj = build(hi);
   c.eye = target + hi * dir;
-  c.px1 = 2 * std::tan(fovy / 2) / static_cast<float>(vp_h);
+  c.view = look_at(c.eye, target, V3(0, 0, 1));
+  c.proj_y = 1.0f / std::tan(fovy / 2);
   finish(c);
   return c;
 }
@@ -111,11 +113,12 @@ Camera make_front(const Bounds& b, double height_um, int vp_w, int vp_h) {
   const double z_lo = -0.6 * hh;  // substrate (z = 0) at 30% of the height
   // Eye at y below the domain, looking +y; camera x = world x, camera y = world z.
   const float ey = static_cast<float>(b.y0 - 50);
-  c.view_proj = ortho(static_cast<float>(b.cx() - hw), static_cast<float>(b.cx() + hw), static_cast<float>(z_lo),
-                      static_cast<float>(z_lo + 2 * hh), 0.0f, static_cast<float>(b.h() + 200)) *
-                look_at(V3(0, ey, 0), V3(0, ey + 1, 0), V3(0, 0, 1));
+  M4 proj = ortho(static_cast<float>(b.cx() - hw), static_cast<float>(b.cx() + hw), static_cast<float>(z_lo),
+                  static_cast<float>(z_lo + 2 * hh), 0.0f, static_cast<float>(b.h() + 200));
+  c.view = look_at(V3(0, ey, 0), V3(0, ey + 1, 0), V3(0, 0, 1));
+  c.view_proj = proj * c.view;
+  c.proj_y = proj(1, 1);
   c.um_per_px = 2 * hw / vp_w;
-  c.px0 = static_cast<float>(c.um_per_px);
   c.eye = V3(static_cast<float>(b.cx()), ey, 0);
   finish(c);
   return c;

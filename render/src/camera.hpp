@@ -16,10 +16,10 @@ struct Bounds {  // world rectangle, um
 struct Camera {
   Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();
   Eigen::Matrix4f inv_view_proj = Eigen::Matrix4f::Identity();
+  Eigen::Matrix4f view = Eigen::Matrix4f::Identity();  // world -> eye
+  float proj_y = 1;  // projection (1,1): pixel radius = R * proj_y * vp_h / 2 / w
   Eigen::Vector3f eye = Eigen::Vector3f::Zero();  // perspective eye, um
   bool ortho = true;
-  // World size of one pixel at ray distance t: px0 + px1 * t (um).
-  float px0 = 0, px1 = 0;
   double um_per_px = 0;  // > 0 when a scale bar is meaningful (orthographic)
   Bounds visible;        // top view: world rectangle that fills the viewport
 };

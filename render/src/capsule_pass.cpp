@@ -1,87 +1,161 @@
 #include "capsule_pass.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace myxo::render::detail {
 namespace {
 const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec4 bbox;
-layout(location = 1) in vec2 shift;
-layout(location = 2) in ivec2 cell_lead;
-uniform mat4 VP;
-uniform float z;
-uniform float pad;
-uniform vec2 shadow_offset;
-out vec2 local;
-flat out ivec2 v_cell_lead;
-flat out vec2 v_shift;
+layout(location = 1) in ivec4 id;
+uniform vec4 viewport;
+flat out ivec3 v_id;
 void main() {
   vec2 c = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
-  local = mix(bbox.xy - pad, bbox.zw + pad, c);
-  v_cell_lead = cell_lead;
-  v_shift = shift;
-  gl_Position = VP * vec4(local + shift + shadow_offset, z, 1.0);
+  vec2 px = mix(bbox.xy, bbox.zw, c);
+  v_id = id.xyz;
+  gl_Position = vec4((px - viewport.xy) / viewport.zw * 2.0 - 1.0, 0.0, 1.0);
 }
 )";
 
 const char* kFragment = R"(#version 330 core
-uniform samplerBuffer positions;
+uniform samplerBuffer points;
 uniform samplerBuffer colours;
 uniform int N;
-uniform float R;
-uniform vec4 clip_rect;
-uniform int shadow;
+uniform int shaded;
+uniform int shadows;
 uniform float shadow_alpha;
-uniform vec2 shadow_offset;
-in vec2 local;
-flat in ivec2 v_cell_lead;
-flat in vec2 v_shift;
+uniform vec3 light;       // eye space
+uniform mat4 invVP;
+uniform vec4 viewport;
+uniform vec4 clip_rect;
+uniform int clip_mode;
+uniform float axis_z;
+flat in ivec3 v_id;
 out vec4 frag;
+
+vec2 world_on_plane(vec2 w, float z) {
+  vec2 ndc = (w - viewport.xy) / viewport.zw * 2.0 - 1.0;
+  vec4 a = invVP * vec4(ndc, -1.0, 1.0), b = invVP * vec4(ndc, 1.0, 1.0);
+  vec3 p0 = a.xyz / a.w, p1 = b.xyz / b.w;
+  if (clip_mode == 2) return p0.xy;
+  return mix(p0.xy, p1.xy, (z - p0.z) / (p1.z - p0.z));
+}
+bool outside(vec2 w) {
+  return w.x < clip_rect.x || w.x >= clip_rect.z || (clip_mode == 1 && (w.y < clip_rect.y || w.y >= clip_rect.w));
+}
+
 void main() {
-  vec2 world = local + v_shift + shadow_offset;
-  if (clip_rect.z > clip_rect.x &&
-      (world.x < clip_rect.x || world.x >= clip_rect.z || world.y < clip_rect.y || world.y >= clip_rect.w))
-    discard;
-  float px = max(length(fwidth(local)) * 0.70710678, 1e-6);
-  int base = v_cell_lead.x * N;
-  vec2 a = texelFetch(positions, base).xy;
-  float best = 1e30;
+  vec2 p = gl_FragCoord.xy;
+  int base = v_id.x * 2 * N;
+  // One radius per cell (its variation along a cell under perspective is a
+  // few percent), so the loop compares squared distances.
+  vec3 a = texelFetch(points, base).xyz;
+  float best = 1e30, br = a.z;
   int seg = 0;
+  vec2 bq = vec2(0.0);
   for (int i = 1; i < N; ++i) {
-    vec2 b = texelFetch(positions, base + i).xy;
-    vec2 pa = local - a, ba = b - a;
-    float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-12), 0.0, 1.0);
-    vec2 d = pa - ba * h;
-    float d2 = dot(d, d);
-    if (d2 < best) { best = d2; seg = i - 1; }
-    a = b;
+    vec2 b = texelFetch(points, base + i).xy;
+    vec2 pa = p - a.xy, ba = b - a.xy;
+    vec2 q = pa - ba * clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
+    float d2 = dot(q, q);
+    if (d2 < best) { best = d2; seg = i - 1; bq = q; }
+    a.xy = b;
   }
-  float d = sqrt(best);
-  if (shadow != 0) {
-    float soft = max(R * 0.8, px);
-    float cov = 1.0 - smoothstep(R - soft * 0.5, R + soft, d);
-    if (cov <= 0.0) discard;
-    frag = vec4(0.0, 0.0, 0.0, shadow_alpha * cov);
-    return;
+  float cov = 0.0;
+  vec3 c = vec3(0.0);
+  if (sqrt(best) - br < 0.5) {
+    float d = length(bq), re = max(br, 0.5);
+    cov = clamp(re - d + 0.5, 0.0, 1.0) * (br / re);  // sub-pixel cells fade by width
+    c = texelFetch(colours, v_id.y * (N - 1) + seg).rgb;
+    vec3 lead = texelFetch(points, base + (v_id.z != 0 ? 0 : N - 1)).xyz;
+    c *= 1.0 - 0.3 * (1.0 - smoothstep(0.9 * lead.z, 1.8 * lead.z, length(p - lead.xy)));
+    if (shaded != 0) {
+      float rho = min(d / max(br, 1e-3), 1.0);
+      vec3 n = vec3((d > 0.0 ? bq / d : vec2(0.0)) * rho, sqrt(max(1.0 - rho * rho, 0.0)));
+      float diff = max(dot(n, light), 0.0);
+      float spec = pow(max(dot(reflect(-light, n), vec3(0.0, 0.0, 1.0)), 0.0), 40.0);
+      c = min(c * (0.42 + 0.62 * diff) + vec3(0.25 * spec), vec3(1.0));
+    }
+    float band = clamp(d - (br - 1.0) + 0.5, 0.0, 1.0) * clamp((br - 1.5) * 0.5, 0.0, 1.0);
+    c = mix(c, c * 0.55, band);
+    if (clip_mode != 0 && outside(world_on_plane(p, axis_z))) cov = 0.0;
   }
-  float re = max(R, 0.5 * px);  // keep sub-pixel cells visible, fade by width
-  float cov = clamp((re - d) / px + 0.5, 0.0, 1.0) * (R / re);
-  if (cov <= 0.0) discard;
-  vec3 c = texelFetch(colours, v_cell_lead.x * (N - 1) + seg).rgb;
-  // Leading pole: darker tip around the leading particle.
-  vec2 lead = texelFetch(positions, base + (v_cell_lead.y != 0 ? 0 : N - 1)).xy;
-  float tip = 1.0 - smoothstep(0.9 * R, 1.8 * R, length(local - lead));
-  c *= 1.0 - 0.3 * tip;
-  // Thin outline (about one pixel), faded out for cells narrower than ~4 px.
-  float band = clamp((d - (R - px)) / px + 0.5, 0.0, 1.0) * clamp((R / px - 1.5) * 0.5, 0.0, 1.0);
-  c = mix(c, c * 0.55, band);
-  frag = vec4(c, cov);
+  float sh = 0.0;
+  if (shadows != 0 && cov < 1.0) {
+    a = texelFetch(points, base + N).xyz;
+    float sd2 = 1e30, sr = a.z;
+    for (int i = 1; i < N; ++i) {
+      vec2 b = texelFetch(points, base + N + i).xy;
+      vec2 pa = p - a.xy, ba = b - a.xy;
+      vec2 q = pa - ba * clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
+      sd2 = min(sd2, dot(q, q));
+      a.xy = b;
+    }
+    float sb = sqrt(sd2) - sr;
+    float soft = max(0.8 * sr, 1.0);
+    sh = shadow_alpha * (1.0 - smoothstep(-0.5 * soft, soft, sb));
+    if (sh > 0.0 && clip_mode != 0 && outside(world_on_plane(p, 0.0))) sh = 0.0;
+  }
+  float alpha = cov + sh * (1.0 - cov);
+  if (alpha <= 0.0) discard;
+  frag = vec4(c * cov, alpha);  // premultiplied; shadow is black
 }
 )";
 }  // namespace
 
+Eigen::Vector3f light_direction() { return Eigen::Vector3f(-0.40f, -0.35f, 0.85f).normalized(); }
+
+void project_cells(const std::vector<float>& pos, const std::vector<Instance>& instances, const CapsuleParams& p,
+                   std::vector<float>& points, std::vector<GpuInstance>& out) {
+  const Camera& cam = *p.camera;
+  const int N = p.N;
+  const float R = p.radius, scale = cam.proj_y * p.viewport[3] * 0.5f;
+  const Eigen::Vector3f L = light_direction();
+  const float ox = -L.x() / L.z() * R, oy = -L.y() / L.z() * R;  // shadow of the axis (height R)
+  points.resize(instances.size() * 2 * static_cast<size_t>(N) * 4);
+  out.clear();
+  out.reserve(instances.size());
+  const Eigen::Matrix4f& VP = cam.view_proj;
+  for (const Instance& in : instances) {
+    const size_t slot = out.size();
+    float* dst = &points[slot * 2 * static_cast<size_t>(N) * 4];
+    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f, rmax = 0;
+    bool behind = false;
+    for (int k = 0; k < (p.shadows ? 2 * N : N); ++k) {
+      const int i = k % N;
+      const float* w = &pos[(static_cast<size_t>(in.cell) * N + i) * 2];
+      Eigen::Vector4f q(w[0] + in.shift[0], w[1] + in.shift[1], R, 1.0f);
+      if (k >= N) q = Eigen::Vector4f(q.x() + ox, q.y() + oy, 0.0f, 1.0f);
+      Eigen::Vector4f c = VP * q;
+      if (c.w() <= 1e-6f) { behind = true; break; }
+      const float sx = p.viewport[0] + (c.x() / c.w() + 1) * 0.5f * p.viewport[2];
+      const float sy = p.viewport[1] + (c.y() / c.w() + 1) * 0.5f * p.viewport[3];
+      const float r = R * scale / c.w();
+      dst[4 * k] = sx;
+      dst[4 * k + 1] = sy;
+      dst[4 * k + 2] = r;
+      dst[4 * k + 3] = 0;
+      x0 = std::min(x0, sx); x1 = std::max(x1, sx);
+      y0 = std::min(y0, sy); y1 = std::max(y1, sy);
+      rmax = std::max(rmax, r);
+    }
+    if (behind) continue;
+    const float pad = std::max(rmax, 0.5f) * (p.shadows ? 2.0f : 1.0f) + 1.5f;
+    GpuInstance g;
+    g.bbox_px[0] = x0 - pad; g.bbox_px[1] = y0 - pad; g.bbox_px[2] = x1 + pad; g.bbox_px[3] = y1 + pad;
+    g.index = static_cast<int32_t>(slot);
+    g.cell = in.cell;
+    g.lead = in.lead;
+    out.push_back(g);
+  }
+  points.resize(out.size() * 2 * static_cast<size_t>(N) * 4);
+}
+
 void CapsulePass::create() {
   prog_ = compile_program("capsule", kVertex, kFragment);
   glUseProgram(prog_);
-  glUniform1i(glGetUniformLocation(prog_, "positions"), 0);
+  glUniform1i(glGetUniformLocation(prog_, "points"), 0);
   glUniform1i(glGetUniformLocation(prog_, "colours"), 1);
 }
 
@@ -90,19 +164,22 @@ void CapsulePass::destroy() {
   prog_ = 0;
 }
 
-void CapsulePass::draw(const CellBuffers& cells, const FlatParams& p) const {
+void CapsulePass::draw(const CellBuffers& cells, const CapsuleParams& p) const {
   if (cells.instances() == 0) return;
   glUseProgram(prog_);
-  glUniformMatrix4fv(glGetUniformLocation(prog_, "VP"), 1, GL_FALSE, p.view_proj.data());
+  const Camera& cam = *p.camera;
+  glUniformMatrix4fv(glGetUniformLocation(prog_, "invVP"), 1, GL_FALSE, cam.inv_view_proj.data());
+  glUniform4fv(glGetUniformLocation(prog_, "viewport"), 1, p.viewport);
   glUniform1i(glGetUniformLocation(prog_, "N"), p.N);
-  glUniform1f(glGetUniformLocation(prog_, "R"), p.radius);
-  glUniform1f(glGetUniformLocation(prog_, "z"), p.z);
-  glUniform1f(glGetUniformLocation(prog_, "pad"), p.pad);
-  glUniform4fv(glGetUniformLocation(prog_, "clip_rect"), 1, p.clip);
-  glUniform1i(glGetUniformLocation(prog_, "shadow"), p.shadow ? 1 : 0);
+  glUniform1i(glGetUniformLocation(prog_, "shaded"), p.shaded ? 1 : 0);
+  glUniform1i(glGetUniformLocation(prog_, "shadows"), p.shadows ? 1 : 0);
   glUniform1f(glGetUniformLocation(prog_, "shadow_alpha"), p.shadow_alpha);
-  const float zero[2] = {0, 0};
-  glUniform2fv(glGetUniformLocation(prog_, "shadow_offset"), 1, p.shadow ? p.shadow_offset : zero);
+  const Eigen::Vector3f l = (cam.view.block<3, 3>(0, 0) * light_direction()).normalized();
+  glUniform3f(glGetUniformLocation(prog_, "light"), l.x(), l.y(), l.z());
+  glUniform4fv(glGetUniformLocation(prog_, "clip_rect"), 1, p.clip);
+  glUniform1i(glGetUniformLocation(prog_, "clip_mode"), p.clip[2] > p.clip[0] ? p.clip_mode : 0);
+  glUniform1f(glGetUniformLocation(prog_, "axis_z"), p.radius);
+  glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   cells.bind();
   glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, cells.instances());
   glBindVertexArray(0);

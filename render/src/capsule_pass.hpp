@@ -1,31 +1,45 @@
 #pragma once
-// Flat capsules on a plane z = const: one instanced quad per cell image; the
-// fragment shader takes the distance to the cell's N-1 segments (capsule SDF)
-// and turns it into antialiased coverage, a thin outline and a darker leading
-// pole. Also draws soft drop shadows for the 3D views.
+// Cells for every view, drawn in window-pixel space: the CPU projects each
+// cell's particles (axis at height W/2) and its drop-shadow points to pixels;
+// one instanced quad per drawn cell image; the fragment shader takes the
+// distance to the N-1 projected segments (capsule SDF with a radius varying
+// along the cell), giving antialiased coverage for free, a thin outline, a
+// darker leading pole and, for the 3D views, tube shading (impostor normal)
+// plus a soft shadow on the substrate. Instances come sorted far-to-near
+// (painter's order), so no depth buffer is needed.
 #include <Eigen/Dense>
+#include <vector>
 
+#include "camera.hpp"
 #include "cell_buffers.hpp"
 
 namespace myxo::render::detail {
 
-struct FlatParams {
-  Eigen::Matrix4f view_proj;
+struct CapsuleParams {
+  const Camera* camera = nullptr;
+  float viewport[4] = {0, 0, 1, 1};  // GL window x, y, w, h
   int N = 0;
-  float radius = 0.25f;       // um
-  float z = 0;                // plane height, um
-  float pad = 0.5f;           // quad padding around the bbox, um
-  float clip[4] = {0, 0, 0, 0};  // world clip rect x0,y0,x1,y1 (empty = none)
-  bool shadow = false;        // soft dark blob instead of a cell
-  float shadow_offset[2] = {0, 0};
-  float shadow_alpha = 0.3f;
+  float radius = 0.25f;              // um
+  bool shaded = false;               // tube lighting (3D views)
+  bool shadows = false;              // drop shadows (perspective)
+  float shadow_alpha = 0.28f;
+  float clip[4] = {0, 0, 0, 0};      // world clip rect (empty = none)
+  int clip_mode = 0;                 // 0 none, 1 plane z (top/perspective), 2 x only (front)
 };
+
+// Light direction (world, towards the light) and the shadow offset it implies.
+Eigen::Vector3f light_direction();
+
+// Project instances to window pixels: points (2N texels of x, y, r_px, 0 per
+// instance) and quads. Instances with a particle behind the camera are dropped.
+void project_cells(const std::vector<float>& positions_um, const std::vector<Instance>& instances,
+                   const CapsuleParams& p, std::vector<float>& points, std::vector<GpuInstance>& out);
 
 class CapsulePass {
  public:
   void create();
   void destroy();
-  void draw(const CellBuffers& cells, const FlatParams& p) const;
+  void draw(const CellBuffers& cells, const CapsuleParams& p) const;
 
  private:
   GLuint prog_ = 0;

@@ -1,6 +1,7 @@
 #pragma once
-// GPU-side copy of one frame's cells: particle positions (um) and per-segment
-// colours in texture buffers, plus one instance per drawn cell image.
+// GPU-side copy of one frame's cells, already projected to window pixels:
+// per drawn instance 2N texels (axis points x, y, radius px; then the drop
+// shadow points), per-segment colours, and one quad per instance.
 #include <cstdint>
 #include <vector>
 
@@ -8,25 +9,33 @@
 
 namespace myxo::render::detail {
 
-struct Instance {       // one drawn copy of a cell (the cell or a periodic image)
-  float bbox[4];        // x0, y0, x1, y1 of the cell's particles, um (unshifted)
-  float shift[2];       // periodic image offset, um
-  int32_t cell;         // index into the position buffer (cell * N)
+struct Instance {       // one drawn copy of a cell (the cell or a periodic image), world um
+  float bbox[4];        // x0, y0, x1, y1 of the cell's particles (unshifted)
+  float shift[2];       // periodic image offset
+  int32_t cell;         // cell index
   int32_t lead;         // 1: particle 0 leads, 0: particle N-1 leads
+};
+
+struct GpuInstance {    // what the capsule pass draws
+  float bbox_px[4];     // window-pixel quad x0, y0, x1, y1 (GL, y up)
+  int32_t index;        // instance index into the point buffer (2N texels each)
+  int32_t cell;         // cell index into the colour buffer (N-1 texels each)
+  int32_t lead;
+  int32_t pad = 0;
 };
 
 class CellBuffers {
  public:
   void create();
   void destroy();
-  // positions: cells*N*2 floats (um); colours: cells*(N-1) RGBA8.
-  void upload(const std::vector<float>& positions, const std::vector<uint8_t>& colours,
-              const std::vector<Instance>& instances);
-  void bind() const;  // VAO + textures: unit 0 positions, unit 1 colours
+  // points: instances*2N*4 floats; colours: cells*(N-1)*4 bytes.
+  void upload(const std::vector<float>& points, const std::vector<uint8_t>& colours,
+              const std::vector<GpuInstance>& instances);
+  void bind() const;  // VAO + textures: unit 0 points, unit 1 colours
   int instances() const { return count_; }
 
  private:
-  TextureBuffer pos_, col_;
+  TextureBuffer pts_, col_;
   GLuint vao_ = 0, vbo_ = 0;
   size_t vbo_capacity_ = 0;
   int count_ = 0;

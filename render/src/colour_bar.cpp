@@ -42,7 +42,9 @@ void draw_colour_bar(cv::Mat& img, cv::Rect area, const std::function<Rgb(double
 }
 
 int orientation_legend_width(const Text& text, const BarStyle& st) {
-  return std::max(text.size("orientation", st.font).width, 4 * st.font) + st.font;
+  return std::max({text.size("orientation", st.font).width,
+                   text.size("180°", st.font).width + text.size("0°", st.font).width + st.font, 5 * st.font}) +
+         st.font;
 }
 
 void draw_orientation_legend(cv::Mat& img, cv::Rect area, const Text& text, const BarStyle& st) {
@@ -50,7 +52,8 @@ void draw_orientation_legend(cv::Mat& img, cv::Rect area, const Text& text, cons
   text.put(img, "orientation", {x0, area.y + st.font}, st.font, st.ink);
   const int r = std::min((area.width - st.font) / 2, 3 * st.font);
   if (r < 4) return;
-  const cv::Point c(x0 + r, area.y + 2 * st.font + r);
+  // "90°" above the arc, the wheel, then "180°" (left) and "0°" (right) below it.
+  const cv::Point c(x0 + r, area.y + 3 * st.font + r);
   for (int y = -r; y <= 0; ++y)
     for (int x = -r; x <= r; ++x) {
       double d = std::hypot(x, y);
@@ -58,9 +61,9 @@ void draw_orientation_legend(cv::Mat& img, cv::Rect area, const Text& text, cons
       Rgb col = orientation_hue(std::atan2(-y, x));
       img.at<cv::Vec3b>(c.y + y, c.x + x) = cv::Vec3b(col.b, col.g, col.r);
     }
-  text.put(img, "0°", {c.x + r - text.size("0°", st.font).width, c.y + st.font + 2}, st.font, st.ink);
-  text.put(img, "90°", {c.x - text.size("90°", st.font).width / 2, c.y + st.font + 2}, st.font, st.ink);
+  text.put(img, "90°", {c.x - text.size("90°", st.font).width / 2, c.y - r - 3}, st.font, st.ink);
   text.put(img, "180°", {c.x - r, c.y + st.font + 2}, st.font, st.ink);
+  text.put(img, "0°", {c.x + r - text.size("0°", st.font).width, c.y + st.font + 2}, st.font, st.ink);
 }
 
 void draw_scale_bar(cv::Mat& img, cv::Point left_baseline, double um_per_px, int max_px, const Text& text,

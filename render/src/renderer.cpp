@@ -14,7 +14,7 @@
 #include "osmesa_context.hpp"
 #include "scene.hpp"
 #include "text_overlay.hpp"
-#include "tube_pass.hpp"
+#include "floor_pass.hpp"
 
 namespace myxo::render {
 using namespace detail;
@@ -43,9 +43,11 @@ struct Renderer::Impl {
   OsmesaContext ctx;
   Text text;
   CellBuffers cells;
-  CapsulePass flat;
-  TubePass tubes;
-  GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
+  CapsulePass capsules;
+  FloorPass floor_pass;
+  GLuint fbo = 0, colour_rb = 0;  // MSAA target (samples > 1 only)
+  std::vector<float> points;
+  std::vector<GpuInstance> gpu_instances;
   int samples = 1;
   cv::Mat out;
   SceneData scene;
@@ -54,34 +56,31 @@ struct Renderer::Impl {
 
   explicit Impl(const RenderOptions& o) : opt(o), ctx(o.width, o.height) {
     cells.create();
-    flat.create();
-    tubes.create();
+    capsules.create();
+    floor_pass.create();
     GLint max_samples = 1;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples = std::clamp(opt.samples, 1, std::min(4, static_cast<int>(max_samples)));
-    glGenRenderbuffers(1, &depth_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH_COMPONENT24, o.width,
-                                     o.height);
-    glGenRenderbuffers(1, &colour_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, o.width, o.height);
-    glGenFramebuffers(1, &fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("render: framebuffer with " + std::to_string(samples) + " samples is incomplete");
+    {
+      glGenRenderbuffers(1, &colour_rb);
+      glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, o.width, o.height);
+      glGenFramebuffers(1, &fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("render: framebuffer with " + std::to_string(samples) + " samples is incomplete");
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
     check_gl("renderer setup");
   }
   ~Impl() {
     ctx.make_current();
     cells.destroy();
-    flat.destroy();
-    tubes.destroy();
-    glDeleteFramebuffers(1, &fbo);
-    glDeleteRenderbuffers(1, &colour_rb);
-    glDeleteRenderbuffers(1, &depth_rb);
+    capsules.destroy();
+    floor_pass.destroy();
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    if (colour_rb) glDeleteRenderbuffers(1, &colour_rb);
   }
 
   Layout layout(const Scale& scale) const {
@@ -140,75 +139,74 @@ struct Renderer::Impl {
     else if (opt.view == View::Perspective) cam = make_perspective(scene.bounds, 2 * R, L.plot.width, L.plot.height);
     else cam = make_front(scene.bounds, 2 * R, L.plot.width, L.plot.height);
     if (opt.view != View::Top) sort_back_to_front(scene, cam, opt.view == View::Front);
-    cells.upload(scene.positions, scene.colours, scene.instances);
     last_cam = cam;
     std::copy(vp, vp + 4, last_vp);
 
+    CapsuleParams cp;
+    cp.camera = &cam;
+    std::copy(vp, vp + 4, cp.viewport);
+    cp.N = f.N;
+    cp.radius = static_cast<float>(R);
+    cp.shaded = opt.view != View::Top;
+    cp.shadows = opt.view == View::Perspective;
+    if (f.periodic) {
+      cp.clip[2] = static_cast<float>(scene.bounds.x1);
+      cp.clip[3] = static_cast<float>(scene.bounds.y1);
+      cp.clip_mode = opt.view == View::Front ? 2 : opt.view == View::Perspective ? 1 : 0;  // top: scissor
+    }
+    project_cells(scene.positions, scene.instances, cp, points, gpu_instances);
+    cells.upload(points, scene.colours, gpu_instances);
+
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, W, H);
+    glDisable(GL_DEPTH_TEST);
     glDisable(GL_SCISSOR_TEST);
     glClearColor(kPaperGL[0], kPaperGL[1], kPaperGL[2], 1);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClear(GL_COLOR_BUFFER_BIT);
     glViewport(static_cast<GLint>(vp[0]), static_cast<GLint>(vp[1]), L.plot.width, L.plot.height);
     glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDisable(GL_DEPTH_TEST);
-
-    float clip[4] = {0, 0, 0, 0};
-    if (f.periodic) {
-      clip[2] = static_cast<float>(scene.bounds.x1);
-      clip[3] = static_cast<float>(scene.bounds.y1);
-    }
-    FlatParams fp;
-    fp.view_proj = cam.view_proj;
-    fp.N = f.N;
-    fp.radius = static_cast<float>(R);
-    std::copy(clip, clip + 4, fp.clip);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(static_cast<GLint>(vp[0]), static_cast<GLint>(vp[1]), L.plot.width, L.plot.height);
+    auto scissor = [&](double x0, double y0, double x1, double y1) {  // GL window px, within the plot
+      const double px0 = std::max<double>(x0, vp[0]), py0 = std::max<double>(y0, vp[1]);
+      const double px1 = std::min<double>(x1, vp[0] + vp[2]), py1 = std::min<double>(y1, vp[1] + vp[3]);
+      glScissor(static_cast<GLint>(std::lround(px0)), static_cast<GLint>(std::lround(py0)),
+                static_cast<GLsizei>(std::max(0L, std::lround(px1 - px0))),
+                static_cast<GLsizei>(std::max(0L, std::lround(py1 - py0))));
+    };
     if (opt.view == View::Top) {
-      glEnable(GL_SCISSOR_TEST);
-      auto to_px = [&](double x, double y) {
-        return cv::Point2d(vp[0] + (x - cam.visible.x0) / cam.um_per_px, vp[1] + (y - cam.visible.y0) / cam.um_per_px);
-      };
       const Bounds& box = f.periodic ? scene.bounds : cam.visible;
-      cv::Point2d a = to_px(box.x0, box.y0), b = to_px(box.x1, box.y1);
-      glScissor(static_cast<GLint>(std::lround(a.x)), static_cast<GLint>(std::lround(a.y)),
-                static_cast<GLsizei>(std::lround(b.x - a.x)), static_cast<GLsizei>(std::lround(b.y - a.y)));
+      scissor(vp[0] + (box.x0 - cam.visible.x0) / cam.um_per_px, vp[1] + (box.y0 - cam.visible.y0) / cam.um_per_px,
+              vp[0] + (box.x1 - cam.visible.x0) / cam.um_per_px, vp[1] + (box.y1 - cam.visible.y0) / cam.um_per_px);
       // White single cells (cluster colouring) need a tinted domain to show.
       if (opt.colouring == Colouring::Cluster) glClearColor(0.87f, 0.88f, 0.90f, 1);
       else glClearColor(kBoxGL[0], kBoxGL[1], kBoxGL[2], 1);
       glClear(GL_COLOR_BUFFER_BIT);
-      glScissor(static_cast<GLint>(vp[0]), static_cast<GLint>(vp[1]), L.plot.width, L.plot.height);
-      fp.pad = static_cast<float>(R + 2 * cam.um_per_px);
-      flat.draw(cells, fp);
-      glDisable(GL_SCISSOR_TEST);
-    } else {
-      TubeParams tp;
-      tp.camera = &cam;
-      std::copy(vp, vp + 4, tp.viewport);
-      tp.N = f.N;
-      tp.radius = static_cast<float>(R);
-      std::copy(clip, clip + 4, tp.clip);
+      capsules.draw(cells, cp);  // still scissored to the box: cells split at the edges
+    } else if (opt.view == View::Perspective) {
       const double m = 0.08 * std::max(scene.bounds.w(), scene.bounds.h());
       Bounds floor{scene.bounds.x0 - m, scene.bounds.x1 + m, scene.bounds.y0 - m, scene.bounds.y1 + m};
       float box[4] = {0, 0, 0, 0};
-      if (f.periodic) std::copy(clip, clip + 4, box);
-      tubes.draw_floor(tp, floor, box);
-      fp.shadow = true;
-      // Light direction (-0.40, -0.35, 0.85): shadow of the axis (height R) on z = 0.
-      fp.shadow_offset[0] = static_cast<float>(0.40 / 0.85 * R);
-      fp.shadow_offset[1] = static_cast<float>(0.35 / 0.85 * R);
-      fp.pad = static_cast<float>(2 * R);
-      if (opt.view == View::Perspective) flat.draw(cells, fp);
-      glEnable(GL_DEPTH_TEST);
-      glDepthFunc(GL_LESS);
-      tubes.draw(cells, tp);
-      glDisable(GL_DEPTH_TEST);
+      if (f.periodic) std::copy(cp.clip, cp.clip + 4, box);
+      floor_pass.draw(cam, floor, box);
+      capsules.draw(cells, cp);
+    } else {  // front: substrate as a band below z = 0
+      Eigen::Vector4f z0 = cam.view_proj * Eigen::Vector4f(static_cast<float>(scene.bounds.cx()),
+                                                           static_cast<float>(scene.bounds.cy()), 0, 1);
+      const double y0 = vp[1] + (z0.y() / z0.w() + 1) * 0.5 * vp[3];
+      scissor(vp[0], vp[1], vp[0] + vp[2], y0);
+      glClearColor(0.84f, 0.84f, 0.83f, 1);
+      glClear(GL_COLOR_BUFFER_BIT);
+      scissor(vp[0], vp[1], vp[0] + vp[2], vp[1] + vp[3]);
+      capsules.draw(cells, cp);
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDisable(GL_SCISSOR_TEST);
+    if (fbo) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
     glFinish();
     check_gl("draw");
     cv::Mat rgba(H, W, CV_8UC4, ctx.rgba());

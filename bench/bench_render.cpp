@@ -1,0 +1,68 @@
+// Renderer throughput: ms/frame (median) for 500, 1000, 10000 random cells
+// (N=10) at 1280x720, top and perspective, MSAA 1 vs 4; plus H.264 encode.
+// Build: cmake --build <build> --target bench_render; run: ./bench/bench_render [reps]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include "myxo/render.hpp"
+#include "myxo/render_testing.hpp"
+
+using namespace myxo::render;
+using Clock = std::chrono::steady_clock;
+
+static double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
+  std::printf("%-12s %6s %7s %9s %9s %8s\n", "view", "cells", "samples", "ms/frame", "fps", "colour");
+  for (View view : {View::Top, View::Perspective})
+    for (int cells : {500, 1000, 10000})
+      for (int samples : {1, 4}) {
+        RenderOptions o;
+        o.view = view;
+        o.samples = samples;
+        o.colouring = Colouring::Speed;
+        Renderer r(o);
+        myxo::Frame f = testing::random_scene(cells, 10, 42);
+        r.draw(f);  // warm-up (shader compile, buffer allocation)
+        std::vector<double> ms;
+        for (int i = 0; i < reps; ++i) {
+          auto t0 = Clock::now();
+          r.draw(f);
+          ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        }
+        double m = median(ms);
+        std::printf("%-12s %6d %7d %9.1f %9.1f %8s\n", to_string(view).c_str(), cells, samples, m, 1000 / m, "speed");
+        std::fflush(stdout);
+      }
+  // Encoding only (frame already rendered).
+  RenderOptions o;
+  Renderer r(o);
+  const cv::Mat img = r.draw(testing::random_scene(1000, 10, 42)).clone();
+  const auto path = std::filesystem::temp_directory_path() / "bench_render.mp4";
+  for (const char* ext : {".mp4", ".avi"}) {
+    auto p = path;
+    p.replace_extension(ext);
+    VideoWriter w(p.string(), 25, img.size());
+    std::vector<double> ms;
+    for (int i = 0; i < reps * 2; ++i) {
+      auto t0 = Clock::now();
+      w.write(img);
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    auto t0 = Clock::now();
+    w.close();
+    double close_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    double m = median(ms);
+    std::printf("encode %-5s 1280x720: %.1f ms/frame median (%.1f fps), close %.0f ms\n", ext, m, 1000 / m, close_ms);
+    std::filesystem::remove(p);
+  }
+  return 0;
+}
