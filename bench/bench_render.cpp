@@ -3,6 +3,7 @@
 // Build: cmake --build <build> --target bench_render; run: ./bench/bench_render [reps]
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +15,13 @@
 using namespace myxo::render;
 using Clock = std::chrono::steady_clock;
 
+// Process CPU time (all llvmpipe threads), ms: less sensitive to other load than wall time.
+static double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 static double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -21,7 +29,8 @@ static double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
-  std::printf("%-12s %6s %7s %9s %9s %8s\n", "view", "cells", "samples", "ms/frame", "fps", "colour");
+  std::printf("wall = median wall ms/frame; cpu = median process CPU ms/frame (2 llvmpipe threads)\n");
+  std::printf("%-12s %6s %7s %9s %9s %8s\n", "view", "cells", "samples", "wall", "fps", "cpu");
   for (View view : {View::Top, View::Perspective})
     for (int cells : {500, 1000, 10000})
       for (int samples : {1, 4}) {
@@ -32,14 +41,17 @@ int main(int argc, char** argv) {
         Renderer r(o);
         myxo::Frame f = testing::random_scene(cells, 10, 42);
         r.draw(f);  // warm-up (shader compile, buffer allocation)
-        std::vector<double> ms;
+        std::vector<double> ms, cpu;
         for (int i = 0; i < reps; ++i) {
           auto t0 = Clock::now();
+          double c0 = cpu_ms();
           r.draw(f);
+          cpu.push_back(cpu_ms() - c0);
           ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         }
         double m = median(ms);
-        std::printf("%-12s %6d %7d %9.1f %9.1f %8s\n", to_string(view).c_str(), cells, samples, m, 1000 / m, "speed");
+        std::printf("%-12s %6d %7d %9.1f %9.1f %8.1f\n", to_string(view).c_str(), cells, samples, m, 1000 / m,
+                    median(cpu));
         std::fflush(stdout);
       }
   // Encoding only (frame already rendered).
