@@ -1,5 +1,12 @@
 # Benchmarks: not part of `all`; build with `cmake --build build --target bench`, run by hand.
+# They print medians and ratios; timing never decides a test.
 add_custom_target(bench)
+
 add_executable(bench_sim EXCLUDE_FROM_ALL bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE myxo_init myxo_run)
 add_dependencies(bench bench_sim)
+
+# Renderer benchmark (see docs/RENDER.md).
+add_executable(bench_render EXCLUDE_FROM_ALL bench_render.cpp)
+target_link_libraries(bench_render PRIVATE myxo_render)
+add_dependencies(bench bench_render)
