@@ -1,7 +1,8 @@
 // Simulation throughput at Chapter 2 parameters (run on demand, not a test).
 // Prints accepted steps per second and particle-steps per second for 500 and
 // 5000 cells (median of repeats), and the wall time of Movie 2.6's first
-// simulated 10 minutes. Usage: bench_sim [repeats=3] [sim_seconds=20] [--movie]
+// simulated 10 minutes. Usage: bench_sim [repeats=3] [sim_seconds=20] [--movie | --only CELLS]
+// --only CELLS: one population size, one thread (for callgrind instruction counts).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,9 +33,12 @@ int main(int argc, char** argv) {
   int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
   double sim_seconds = argc > 2 ? std::atof(argv[2]) : 20.0;
   bool movie = argc > 3 && std::strcmp(argv[3], "--movie") == 0;
+  const int only = argc > 4 && std::strcmp(argv[3], "--only") == 0 ? std::atoi(argv[4]) : 0;
+  std::vector<int> sizes = only ? std::vector<int>{only} : std::vector<int>{500, 5000};
+  std::vector<int> thread_counts = only ? std::vector<int>{1} : std::vector<int>{1, 2};
   std::printf("%8s %8s %12s %14s %16s %10s\n", "cells", "threads", "steps", "steps/s", "particle-steps/s", "rhs/step");
-  for (int cells : {500, 5000}) {
-    for (int threads : {1, 2}) {
+  for (int cells : sizes) {
+    for (int threads : thread_counts) {
       std::vector<double> sps, psps;
       double rhs_per_step = 0;
       long steps = 0;

@@ -14,13 +14,11 @@ namespace myxo {
 void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
   const int N = ctx.pop.N, spc = N - 1;
   const double W2 = W_ * W_;
-  // Broad-phase reach: midpoints farther apart than the longest segment plus W cannot touch.
-  const double reach2 = ctx.grid->bin_reach() * ctx.grid->bin_reach();
   for (int c = first; c < last; ++c) {
     for (int i = 0; i < spc; ++i) {
       const int s = c * spc + i;
       const int ps = c * N + i;
-      ctx.grid->for_each_near(s, [&](int q) {
+      ctx.grid->for_each_candidate(s, [&](int q) {
         const int cq = q / spc, j = q % spc;
         if (q == s || (cq == c && std::abs(i - j) < 2)) return;  // adjacent segments share an end
         const int pq = cq * N + j;
@@ -29,7 +27,6 @@ void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions
         const Eigen::Vector2d a1 = ctx.r.row(p1), b1 = ctx.r.row(p1 + 1);
         const Eigen::Vector2d shift = periodic_shift(a1, ctx.r.row(p2).transpose(), box_);
         const Eigen::Vector2d a2 = ctx.r.row(p2).transpose() + shift, b2 = ctx.r.row(p2 + 1).transpose() + shift;
-        if ((0.5 * (a1 + b1 - a2 - b2)).squaredNorm() >= reach2) return;
         const ClosestPoints cp = closest_points(a1, b1, a2, b2);
         if (cp.dist2 >= W2) return;
         const double d = std::sqrt(cp.dist2);

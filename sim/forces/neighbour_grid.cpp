@@ -15,7 +15,12 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   bin_of_.resize(nseg);
 
   // Midpoints (wrapped into the box when periodic) and the longest segment.
-  std::vector<double> mx(nseg), my(nseg);
+  box_ = periodic_ ? box : 0.0;
+  half_box_ = 0.5 * box_;
+  mx_.resize(nseg);
+  my_.resize(nseg);
+  std::vector<double>& mx = mx_;
+  std::vector<double>& my = my_;
   double longest = 0;
   for (int c = 0; c < cells; ++c) {
     for (int i = 0; i < spc_; ++i) {
@@ -65,6 +70,12 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   sorted_.resize(nseg);
   std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (int s = 0; s < nseg; ++s) sorted_[fill[bin_of_[s]]++] = s;  // stable: ascending segment id per bin
+  mx_sorted_.resize(nseg);
+  my_sorted_.resize(nseg);
+  for (int k = 0; k < nseg; ++k) {
+    mx_sorted_[k] = mx[sorted_[k]];
+    my_sorted_[k] = my[sorted_[k]];
+  }
 }
 
 }  // namespace myxo
