@@ -1,4 +1,11 @@
-# Analysis of frames: alignment, speed (more in the analysis issue).
-add_library(myxo_analysis STATIC alignment.cpp)
+# Analysis of frames (thesis 2.2, 2.3, 3.2, 4.2): alignment, orientation autocorrelation, speed,
+# clusters, cluster tracking and stability, two-cell collision measures. See docs/ANALYSIS.md.
+add_library(myxo_analysis STATIC
+  alignment.cpp
+  autocorrelation.cpp
+  speed.cpp
+  clusters.cpp
+  tracking.cpp
+  collision.cpp)
 target_include_directories(myxo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(myxo_analysis PUBLIC myxo_core)
