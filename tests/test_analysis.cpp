@@ -1,0 +1,226 @@
+// Analysis measures on hand-built frames: alignment C (thesis 2.2), orientation autocorrelation
+// C^a and its decay time (2.2), speed from displacements across the periodic wrap (4.2), and the
+// two-cell collision measures C_t2, pair C and the effective-collision filter (2.3, 3.2).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "myxo/analysis.hpp"
+
+using namespace myxo;
+using namespace myxo::analysis;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double um = 1e-6;
+
+// Appends a straight cell of N particles: particle 0 at (x0, y0), the rest along -angle so that
+// with k^e = +1 the cell points (trailing -> leading) along `angle`.
+void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1, double l0 = 0.5 * um) {
+  for (int i = 0; i < f.N; ++i) {
+    f.position.push_back(x0 - i * l0 * std::cos(angle));
+    f.position.push_back(y0 - i * l0 * std::sin(angle));
+  }
+  f.direction.push_back(k);
+}
+
+Frame empty_frame(int N = 10, double t = 0) {
+  Frame f;
+  f.N = N;
+  f.time = t;
+  return f;
+}
+
+// Brute-force C over ordered pairs, straight from the thesis formula.
+double alignment_pairs(const Frame& f, Orientation def) {
+  const int M = f.cells();
+  double sum = 0;
+  for (int j = 0; j < M; ++j)
+    for (int k = 0; k < M; ++k) {
+      if (j == k) continue;
+      double ax, ay, bx, by;
+      orientation(f, j, def, ax, ay);
+      orientation(f, k, def, bx, by);
+      const double c = ax * bx + ay * by;
+      sum += 2 * c * c - 1;
+    }
+  return sum / (static_cast<double>(M) * (M - 1));
+}
+
+}  // namespace
+
+TEST_CASE("alignment: 1 for parallel cells, -1 for two perpendicular cells") {
+  Frame f = empty_frame();
+  for (int c = 0; c < 20; ++c) add_cell(f, c * 2 * um, c * 0.7 * um, 0.3, c % 2 ? +1 : -1);
+  // Mixed k^e with the particles laid out so every o_j points the same way or opposite: C is
+  // nematic, so both give 1.
+  CHECK(alignment(f) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(alignment(f, Orientation::LeadingSegment) == doctest::Approx(1.0).epsilon(1e-12));
+
+  Frame g = empty_frame();
+  add_cell(g, 0, 0, 0.2);
+  add_cell(g, 10 * um, 0, 0.2 + kPi / 2);
+  CHECK(alignment(g) == doctest::Approx(-1.0).epsilon(1e-12));
+}
+
+TEST_CASE("alignment: about 0 for 2000 random orientations") {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> U(0, 1);
+  Frame f = empty_frame(4);
+  for (int c = 0; c < 2000; ++c) add_cell(f, U(rng) * 100 * um, U(rng) * 100 * um, 2 * kPi * U(rng));
+  CHECK(std::abs(alignment(f)) < 0.05);
+}
+
+TEST_CASE("alignment: O(M) nematic form equals the brute-force pair sum (50 random bent cells)") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  Frame f = empty_frame(10);
+  for (int c = 0; c < 50; ++c) {
+    // A bent (random walk) cell so that pole-to-pole and leading-segment orientations differ.
+    double x = U(rng) * 50 * um, y = U(rng) * 50 * um, a = 2 * kPi * U(rng);
+    for (int i = 0; i < f.N; ++i) {
+      f.position.push_back(x);
+      f.position.push_back(y);
+      a += 0.3 * (U(rng) - 0.5);
+      x += 0.5 * um * std::cos(a);
+      y += 0.5 * um * std::sin(a);
+    }
+    f.direction.push_back(U(rng) < 0.5 ? 1 : -1);
+  }
+  for (Orientation def : {Orientation::PoleToPole, Orientation::LeadingSegment})
+    CHECK(std::abs(alignment(f, def) - alignment_pairs(f, def)) < 1e-12);
+  CHECK(std::abs(alignment(f, Orientation::PoleToPole) - alignment(f, Orientation::LeadingSegment)) > 1e-6);
+}
+
+TEST_CASE("orientation autocorrelation: 1 for a straight-moving cell, decay never reached") {
+  std::vector<Frame> frames;
+  const double v = 4 * um / 60, dt = 6;
+  for (int k = 0; k < 50; ++k) {
+    Frame f = empty_frame(10, k * dt);
+    add_cell(f, 5 * um + v * k * dt * std::cos(0.4), 5 * um + v * k * dt * std::sin(0.4), 0.4);
+    add_cell(f, 30 * um - v * k * dt, 20 * um, kPi, -1);
+    frames.push_back(f);
+  }
+  const Autocorrelation a = orientation_autocorrelation(frames);
+  REQUIRE(a.C.size() == 50);
+  CHECK(a.dt == doctest::Approx(dt));
+  for (double c : a.C) CHECK(c == doctest::Approx(1.0).epsilon(1e-12));
+  const DecayTime d = decay_time(a);
+  CHECK_FALSE(d.reached);
+}
+
+TEST_CASE("orientation autocorrelation: a rotating cell gives cos(2 omega dt) and the right decay time") {
+  // Cell rotating rigidly at omega: o(t) = angle omega t, so every term is cos 2 omega dt.
+  const double omega = 2 * kPi / 600;  // one turn per 10 min
+  const double dt = 2;
+  std::vector<Frame> frames;
+  for (int k = 0; k < 200; ++k) {
+    Frame f = empty_frame(10, 100 + k * dt);
+    const double a = omega * k * dt;
+    add_cell(f, 10 * um + 2.25 * um * std::cos(a), 10 * um + 2.25 * um * std::sin(a), a);
+    frames.push_back(f);
+  }
+  const Autocorrelation ac = orientation_autocorrelation(frames);
+  REQUIRE(ac.C.size() == 200);
+  CHECK(ac.C[0] == doctest::Approx(1.0).epsilon(1e-12));
+  for (size_t l = 0; l < ac.C.size(); ++l) CHECK(ac.C[l] == doctest::Approx(std::cos(2 * omega * l * dt)).epsilon(1e-9));
+  CHECK(ac.C[40] < ac.C[10]);
+  const DecayTime d = decay_time(ac);
+  REQUIRE(d.reached);
+  const double expect = std::acos(0.05) / (2 * omega);  // ~71.5 s
+  CHECK(d.time == doctest::Approx(expect).epsilon(1e-3));
+
+  // Streaming accumulator with a bounded lag agrees with the batch form.
+  AutocorrelationAccumulator acc(Orientation::PoleToPole, 30);
+  for (const Frame& f : frames) acc.add(f);
+  const Autocorrelation b = acc.result();
+  REQUIRE(b.C.size() == 31);
+  for (size_t l = 0; l < b.C.size(); ++l) CHECK(b.C[l] == doctest::Approx(ac.C[l]).epsilon(1e-12));
+}
+
+TEST_CASE("orientation autocorrelation: normalised per lag by the number of t values") {
+  // One cell: orientation 0 for frames 0..2, then perpendicular at frame 3.
+  // Lag 1: terms (1, 1, -1) / 3 = 1/3; lag 2: (1, -1)/2 = 0; lag 3: -1/1.
+  std::vector<Frame> frames;
+  for (int k = 0; k < 4; ++k) {
+    Frame f = empty_frame(3, k * 1.0);
+    add_cell(f, 5 * um, 5 * um, k < 3 ? 0.0 : kPi / 2);
+    frames.push_back(f);
+  }
+  const Autocorrelation a = orientation_autocorrelation(frames);
+  REQUIRE(a.C.size() == 4);
+  CHECK(a.C[0] == doctest::Approx(1.0));
+  CHECK(a.C[1] == doctest::Approx(1.0 / 3));
+  CHECK(a.C[2] == doctest::Approx(0.0));
+  CHECK(a.C[3] == doctest::Approx(-1.0));
+  // Decay below 0.05 between lag 1 (1/3) and lag 2 (0): 1 + (1/3 - 0.05)/(1/3).
+  const DecayTime d = decay_time(a);
+  REQUIRE(d.reached);
+  CHECK(d.time == doctest::Approx(1 + (1.0 / 3 - 0.05) / (1.0 / 3)));
+  // Unequal spacing is refused.
+  frames[3].time = 3.5;
+  CHECK_THROWS_AS(orientation_autocorrelation(frames), std::invalid_argument);
+}
+
+TEST_CASE("speed from displacements: correct across the periodic wrap") {
+  const double box = 20 * um, v = 4 * um / 60, dt = 30;  // 2 um per frame
+  auto frame_at = [&](double t) {
+    Frame f = empty_frame(10, t);
+    f.periodic = true;
+    f.box[0] = f.box[1] = box;
+    // Cell 0 moves +x, cell 1 moves -y, cell 2 moves diagonally at 2 v; positions wrapped as the
+    // writer does: each cell shifted by box multiples so that particle 0 is inside [0, box).
+    auto put = [&](double x0, double y0, double angle) {
+      const double xs = box * std::floor(x0 / box), ys = box * std::floor(y0 / box);
+      add_cell(f, x0 - xs, y0 - ys, angle);
+    };
+    put(19 * um + v * t, 5 * um, 0.0);
+    put(10 * um, 0.5 * um - v * t, -kPi / 2);
+    put(19.5 * um + 2 * v * t / std::sqrt(2.0), 19.5 * um + 2 * v * t / std::sqrt(2.0), kPi / 4);
+    return f;
+  };
+  const Frame a = frame_at(0), b = frame_at(dt);
+  // The wrap really happened: particle 0 of cell 0 jumped back by about a box.
+  REQUIRE(b.position[0] < a.position[0]);
+  const std::vector<double> s = cell_speeds_from_displacement(a, b);
+  REQUIRE(s.size() == 3);
+  CHECK(s[0] == doctest::Approx(v).epsilon(1e-9));
+  CHECK(s[1] == doctest::Approx(v).epsilon(1e-9));
+  CHECK(s[2] == doctest::Approx(2 * v).epsilon(1e-9));
+  CHECK(mean_speed_from_displacement(a, b) / v == doctest::Approx(4.0 / 3).epsilon(1e-9));
+}
+
+TEST_CASE("two-cell collision: C_t2 = 1 when nothing collides; a turn makes it effective") {
+  const double v = 4 * um / 60, T = 300;
+  Frame a = empty_frame(10, 0), b = empty_frame(10, T);
+  // Two cells far apart moving straight for 5 min.
+  add_cell(a, 0, 0, 0.0);
+  add_cell(a, 50 * um, 50 * um, 2.0);
+  add_cell(b, v * T, 0, 0.0);
+  add_cell(b, 50 * um + v * T * std::cos(2.0), 50 * um + v * T * std::sin(2.0), 2.0);
+  CHECK(orientational_stability(a, b) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK_FALSE(effective_collision(a, b));
+  TwoCellCollision r = two_cell_collision(a, b);
+  CHECK(r.C_t2 == doctest::Approx(1.0));
+  CHECK(r.C_initial == doctest::Approx(std::cos(4.0)));  // 2cos^2(2) - 1
+  CHECK(r.C_final == doctest::Approx(r.C_initial));
+  CHECK_FALSE(r.effective);
+
+  // Cell 1 turned by 10 degrees, cell 0 by 4: effective (>= 5 deg for at least one cell).
+  const double d10 = 10 * kPi / 180, d4 = 4 * kPi / 180;
+  Frame c = empty_frame(10, T);
+  add_cell(c, v * T, 0, d4);
+  add_cell(c, 50 * um, 50 * um, 2.0 + d10);
+  CHECK(max_turn_degrees(a, c) == doctest::Approx(10.0).epsilon(1e-9));
+  CHECK(effective_collision(a, c));
+  CHECK(orientational_stability(a, c) == doctest::Approx((std::cos(2 * d4) + std::cos(2 * d10)) / 2));
+  // Both below 5 degrees: not effective.
+  Frame e = empty_frame(10, T);
+  add_cell(e, v * T, 0, d4);
+  add_cell(e, 50 * um, 50 * um, 2.0 - d4);
+  CHECK_FALSE(effective_collision(a, e));
+}
