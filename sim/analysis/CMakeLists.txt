@@ -6,6 +6,10 @@ add_library(myxo_analysis STATIC
   speed.cpp
   clusters.cpp
   tracking.cpp
-  collision.cpp)
+  collision.cpp
+  analyze_trajectory.cpp)
 target_include_directories(myxo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(myxo_analysis PUBLIC myxo_core)
+# analyze_trajectory.cpp reads H5MD files and writes JSON.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(myxo_analysis PRIVATE myxo_io nlohmann_json::nlohmann_json)
