@@ -16,13 +16,25 @@ double cross(const double o[2], const double a[2], const double b[2]) {
   return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
 }
 
-double point_segment(const double p[2], const double a[2], const double b[2]) {
+// Squared distance from point p to segment [a, b].
+double point_segment2(const double p[2], const double a[2], const double b[2]) {
   const double ux = b[0] - a[0], uy = b[1] - a[1];
   const double wx = p[0] - a[0], wy = p[1] - a[1];
   const double uu = ux * ux + uy * uy;
   double t = uu > 0 ? (wx * ux + wy * uy) / uu : 0.0;
   t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(wx - t * ux, wy - t * uy);
+  const double ex = wx - t * ux, ey = wy - t * uy;
+  return ex * ex + ey * ey;
+}
+
+// Squared minimum distance between 2D segments: 0 for a proper crossing, else the minimum is
+// attained at an endpoint of one of them.
+double segment_distance2(const double p0[2], const double p1[2], const double q0[2], const double q1[2]) {
+  const double d1 = cross(q0, q1, p0), d2 = cross(q0, q1, p1);
+  const double d3 = cross(p0, p1, q0), d4 = cross(p0, p1, q1);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0.0;
+  return std::min(std::min(point_segment2(p0, q0, q1), point_segment2(p1, q0, q1)),
+                  std::min(point_segment2(q0, p0, p1), point_segment2(q1, p0, p1)));
 }
 
 struct UnionFind {
@@ -51,6 +63,7 @@ struct UnionFind {
 struct Prepared {
   int M = 0, S = 0;            // cells, segments per cell
   double cutoff = 0;           // centre-line distance below which segments touch
+  double cutoff2 = 0;          // its square
   double cos_max = 1;
   bool periodic = false;
   double box[2] = {0, 0};
@@ -65,6 +78,7 @@ Prepared prepare(const Frame& f, const ClusterOptions& opt) {
   p.S = f.N > 1 ? f.N - 1 : 1;
   const double sep = opt.separation < 0 ? f.width / 4 : opt.separation;
   p.cutoff = f.width + sep;
+  p.cutoff2 = p.cutoff * p.cutoff;
   p.cos_max = std::cos(opt.max_angle);
   p.periodic = f.periodic && f.box[0] > 0 && f.box[1] > 0;
   p.box[0] = f.box[0];
@@ -92,8 +106,9 @@ bool aligned(const Prepared& p, int a, int b) {
   return d >= p.cos_max - 1e-12;
 }
 
-// Distance between segments i and j (global indices), periodic minimum image of the midpoints.
-double seg_dist(const Prepared& p, size_t i, size_t j) {
+// Squared distance between segments i and j (global indices), periodic minimum image of the
+// midpoints.
+double seg_dist2(const Prepared& p, size_t i, size_t j) {
   const double* a = p.seg.data() + i * 4;
   const double* b = p.seg.data() + j * 4;
   double sx = 0, sy = 0;
@@ -104,13 +119,13 @@ double seg_dist(const Prepared& p, size_t i, size_t j) {
     sy = -p.box[1] * std::round(dy / p.box[1]);
   }
   const double q0[2] = {b[0] + sx, b[1] + sy}, q1[2] = {b[2] + sx, b[3] + sy};
-  return segment_distance(a, a + 2, q0, q1);
+  return segment_distance2(a, a + 2, q0, q1);
 }
 
 bool cells_touch(const Prepared& p, int a, int b) {
   for (int s = 0; s < p.S; ++s)
     for (int t = 0; t < p.S; ++t)
-      if (seg_dist(p, static_cast<size_t>(a) * p.S + s, static_cast<size_t>(b) * p.S + t) < p.cutoff) return true;
+      if (seg_dist2(p, static_cast<size_t>(a) * p.S + s, static_cast<size_t>(b) * p.S + t) < p.cutoff2) return true;
   return false;
 }
 
@@ -138,12 +153,7 @@ Clusters label(UnionFind& uf, int M) {
 }  // namespace
 
 double segment_distance(const double p0[2], const double p1[2], const double q0[2], const double q1[2]) {
-  // Proper crossing: distance 0. Otherwise the minimum is attained at an endpoint.
-  const double d1 = cross(q0, q1, p0), d2 = cross(q0, q1, p1);
-  const double d3 = cross(p0, p1, q0), d4 = cross(p0, p1, q1);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0.0;
-  return std::min(std::min(point_segment(p0, q0, q1), point_segment(p1, q0, q1)),
-                  std::min(point_segment(q0, p0, p1), point_segment(q1, p0, p1)));
+  return std::sqrt(segment_distance2(p0, p1, q0, q1));
 }
 
 Clusters find_clusters_brute_force(const Frame& f, const ClusterOptions& opt) {
@@ -246,7 +256,7 @@ Clusters find_clusters(const Frame& f, const ClusterOptions& opt) {
             const int cj = j / p.S;
             if (cj <= ci) continue;  // each unordered cell pair once per segment pair; no self
             if (uf.find(ci) == uf.find(cj) || !aligned(p, ci, cj)) continue;
-            if (seg_dist(p, static_cast<size_t>(i), static_cast<size_t>(j)) < p.cutoff) uf.unite(ci, cj);
+            if (seg_dist2(p, static_cast<size_t>(i), static_cast<size_t>(j)) < p.cutoff2) uf.unite(ci, cj);
           }
         }
       }
