@@ -218,6 +218,17 @@ TEST_CASE("two-cell collision: C_t2 = 1 when nothing collides; a turn makes it e
   CHECK(max_turn_degrees(a, c) == doctest::Approx(10.0).epsilon(1e-9));
   CHECK(effective_collision(a, c));
   CHECK(orientational_stability(a, c) == doctest::Approx((std::cos(2 * d4) + std::cos(2 * d10)) / 2));
+  // 6 degrees (just above the threshold) is effective too, 4.9 is not.
+  Frame g = empty_frame(10, T);
+  add_cell(g, v * T, 0, 6 * kPi / 180);
+  add_cell(g, 50 * um, 50 * um, 2.0);
+  CHECK(effective_collision(a, g));
+  CHECK(two_cell_collision(a, g).effective);
+  Frame h = empty_frame(10, T);
+  add_cell(h, v * T, 0, 4.9 * kPi / 180);
+  add_cell(h, 50 * um, 50 * um, 2.0);
+  CHECK_FALSE(effective_collision(a, h));
+  CHECK_FALSE(two_cell_collision(a, h).effective);
   // Both below 5 degrees: not effective.
   Frame e = empty_frame(10, T);
   add_cell(e, v * T, 0, d4);

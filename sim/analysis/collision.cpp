@@ -44,8 +44,12 @@ double max_turn_degrees(const Frame& initial, const Frame& final, Orientation de
   return worst;
 }
 
+namespace {
+bool is_effective(double max_turn_deg, double threshold_deg) { return max_turn_deg >= threshold_deg; }
+}  // namespace
+
 bool effective_collision(const Frame& initial, const Frame& final, Orientation def, double threshold_deg) {
-  return max_turn_degrees(initial, final, def) >= threshold_deg;
+  return is_effective(max_turn_degrees(initial, final, def), threshold_deg);
 }
 
 TwoCellCollision two_cell_collision(const Frame& initial, const Frame& final, Orientation def,
@@ -55,7 +59,7 @@ TwoCellCollision two_cell_collision(const Frame& initial, const Frame& final, Or
   r.C_initial = alignment(initial, def);
   r.C_final = alignment(final, def);
   r.max_turn_deg = max_turn_degrees(initial, final, def);
-  r.effective = r.max_turn_deg >= threshold_deg;
+  r.effective = is_effective(r.max_turn_deg, threshold_deg);
   return r;
 }
 
