@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "myxo/analyze.hpp"
 #include "myxo/calibration.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/pipeline.hpp"
@@ -46,12 +47,14 @@ render::RenderOptions render_options(const Scenario& s, const RenderArgs& r) {
   return o;
 }
 
-void check_renderable(const render::RenderOptions& o) {
-  const render::Needs n = render::needs(o.colouring);
-  if (n.cluster || n.segment_energy)
-    throw std::runtime_error("colouring '" + render::to_string(o.colouring) +
-                             "' needs " + (n.cluster ? "cluster tracking" : "strain energies") +
-                             ", which simulations do not compute yet; use plain, speed or orientation");
+// What the simulation must put in each frame for a colouring: nothing else is computed.
+FrameNeeds frame_needs(render::Colouring c) {
+  const render::Needs n = render::needs(c);
+  FrameNeeds f;
+  f.velocity = n.velocity;
+  f.segment_energy = n.segment_energy;
+  f.cluster = n.cluster;
+  return f;
 }
 
 void ensure_parent(const std::string& path) {
@@ -91,6 +94,7 @@ int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool
   opt.trajectory = (fs::path(out_dir) / "trajectory.h5").string();
   opt.summary = (fs::path(out_dir) / "summary.json").string();
   opt.resume = resume;
+  opt.needs = frame_needs(render::parse_colouring(s.output.colouring));  // what the scenario's movie will need
   opt.needs.velocity = !no_velocity;
   {
     std::ofstream(fs::path(out_dir) / "scenario.toml") << s.resolved_toml;
@@ -111,13 +115,12 @@ int cmd_movie(const ScenarioArgs& a, const RenderArgs& ra, const std::string& ou
   const Scenario s = load(a);
   const std::string out = out_arg.empty() ? s.name + ".mp4" : out_arg;
   const render::RenderOptions ro = render_options(s, ra);
-  check_renderable(ro);
   ensure_parent(out);
   render::Renderer renderer(ro);
   render::VideoWriter video(out, s.output.fps, cv::Size(ro.width, ro.height));
   RunOptions opt;
   opt.trajectory = trajectory;
-  opt.needs.velocity = render::needs(ro.colouring).velocity;
+  opt.needs = frame_needs(ro.colouring);
   opt.on_frame = [&](const Frame& f, const Simulation&) { video.write(renderer.draw(f)); };
   int code = 0;
   RunResult r;
@@ -144,9 +147,20 @@ int cmd_render(const std::string& trajectory, const RenderArgs& ra, const std::s
     std::fprintf(stderr, "myxo: note: stored scenario not usable (%s); using default output settings\n", e.what());
   }
   const render::RenderOptions ro = render_options(s, ra);
-  check_renderable(ro);
   render::Renderer renderer(ro);
   ensure_parent(out);
+  const render::Needs need = render::needs(ro.colouring);
+  std::vector<std::vector<int32_t>> clusters;  // tracked over the whole file, only if the colouring uses them
+  if (need.cluster) clusters = analysis::tracked_cluster_ids(trajectory);
+  auto frame_at = [&](int i) {
+    Frame f = reader.read(i);
+    if (need.cluster) f.cluster = clusters.at(static_cast<size_t>(i));
+    if (need.velocity && f.velocity.empty())
+      throw std::runtime_error(trajectory + ": has no velocities for speed colouring; run without --no-velocity");
+    if (need.segment_energy && f.segment_energy.empty())
+      throw std::runtime_error(trajectory + ": has no strain energies; run it with output.colouring = \"strain\"");
+    return f;
+  };
   if (still_time_min >= 0) {  // one still image
     const std::vector<double> times = reader.times();
     if (times.empty()) throw std::runtime_error(trajectory + ": no frames");
@@ -154,7 +168,7 @@ int cmd_render(const std::string& trajectory, const RenderArgs& ra, const std::s
     const auto best = std::min_element(times.begin(), times.end(),
                                        [t](double x, double y) { return std::abs(x - t) < std::abs(y - t); });
     const int index = static_cast<int>(best - times.begin());
-    render::write_png(out, renderer.draw(reader.read(index)));
+    render::write_png(out, renderer.draw(frame_at(index)));
     std::printf("wrote %s (frame %d at %.2f min)\n", out.c_str(), index, times[index] / 60.0);
     return 0;
   }
@@ -163,7 +177,7 @@ int cmd_render(const std::string& trajectory, const RenderArgs& ra, const std::s
   const int n = reader.frames();
   Progress bar(n, "render");
   for (int i = 0; i < n && !interrupted(); ++i) {
-    video.write(renderer.draw(reader.read(i)));
+    video.write(renderer.draw(frame_at(i)));
     bar.update(i + 1);
   }
   bar.finish();
@@ -182,6 +196,36 @@ int cmd_calibrate(double k_a, int particles, double length_um, double width_um, 
   std::printf("k^a = %.4g N*m  ->  B = %.4g J*m   (tip force %.4g pN, deflection %.4g um; cantilever of thesis 2.2, "
               "particles 0-1 clamped)\n",
               k_a, r.B, units::to_pN(r.force), units::to_um(r.deflection));
+  return 0;
+}
+
+int cmd_analyze(const std::string& trajectory, const std::string& out_dir, double skip_min,
+                const std::string& orientation, bool plots) {
+  analysis::AnalyzeOptions o;
+  if (orientation == "pole")
+    o.orientation = analysis::Orientation::PoleToPole;
+  else if (orientation == "leading")
+    o.orientation = analysis::Orientation::LeadingSegment;
+  else
+    throw std::invalid_argument("--orientation: '" + orientation + "' is not allowed; allowed: pole, leading");
+  o.skip_s = skip_min * units::minute;
+  o.out_dir = out_dir;
+  o.plots = plots;
+  fs::create_directories(out_dir);
+  const TrajectoryReader reader(trajectory);
+  try {  // gliding speed for the normalisation, from the stored scenario
+    o.v_b = parse_scenario(reader.meta().scenario_text, trajectory).model.cell.v_b;
+  } catch (const ScenarioError&) {
+  }
+  const analysis::AnalyzeSummary a = analysis::analyze_trajectory(trajectory, o);
+  std::printf("%s: %d of %d frames analysed (from %.1f min): mean alignment C = %.3f, mean speed / v_b = %.3f, "
+              "mean max cluster size = %.1f\n",
+              trajectory.c_str(), a.frames_analysed, a.frames_total, a.t_first_s / 60.0, a.mean_alignment,
+              a.mean_speed_over_vb, a.mean_max_cluster_size);
+  if (a.autocorrelation_done)
+    std::printf("orientation autocorrelation decay time: %s\n",
+                a.decay.reached ? (std::to_string(a.decay.time / 60.0) + " min").c_str() : "not reached");
+  std::printf("wrote %s/timeseries.csv, analysis.json%s\n", out_dir.c_str(), plots ? " and PNG plots" : "");
   return 0;
 }
 

@@ -22,6 +22,8 @@ int cmd_movie(const ScenarioArgs& a, const RenderArgs& r, const std::string& out
 int cmd_render(const std::string& trajectory, const RenderArgs& r, const std::string& out, double fps,
                double still_time_min);
 int cmd_calibrate(double k_a, int particles, double length_um, double width_um, double k_linear);
+int cmd_analyze(const std::string& trajectory, const std::string& out_dir, double skip_min,
+                const std::string& orientation, bool plots);
 int cmd_list();
 
 }  // namespace myxo::cli

@@ -61,6 +61,16 @@ int main(int argc, char** argv) {
   cal->add_option("--width", width, "cell width W (um)")->capture_default_str()->check(CLI::PositiveNumber);
   cal->add_option("--k-linear", k_linear, "linear spring stiffness (N/m)")->capture_default_str()->check(CLI::PositiveNumber);
 
+  std::string an_in, an_out = "analysis", an_orient = "pole";
+  double an_skip = 0;
+  bool an_no_plots = false;
+  auto* analyze = app.add_subcommand("analyze", "alignment, speed, clusters and autocorrelation of a trajectory: CSV, JSON, PNG");
+  analyze->add_option("trajectory", an_in, "H5MD trajectory written by myxo")->required()->check(CLI::ExistingFile);
+  analyze->add_option("--out", an_out, "output directory")->capture_default_str();
+  analyze->add_option("--skip", an_skip, "skip the first minutes (the thesis skips 60 in Chapters 4-5)")->capture_default_str();
+  analyze->add_option("--orientation", an_orient, "pole (pole to pole, Ch 2) | leading (leading segment, Ch 4)")->capture_default_str();
+  analyze->add_flag("--no-plots", an_no_plots, "CSV and JSON only, no gnuplot PNGs");
+
   auto* list = app.add_subcommand("list", "list the shipped scenarios with their descriptions");
 
   try {
@@ -78,6 +88,7 @@ int main(int argc, char** argv) {
     if (*movie) return myxo::cli::cmd_movie(movie_args, movie_render, movie_out, movie_traj);
     if (*render) return myxo::cli::cmd_render(render_in, render_render, render_out, render_fps, still);
     if (*cal) return myxo::cli::cmd_calibrate(ka, particles, length, width, k_linear);
+    if (*analyze) return myxo::cli::cmd_analyze(an_in, an_out, an_skip, an_orient, !an_no_plots);
     if (*list) return myxo::cli::cmd_list();
   } catch (const myxo::ScenarioError& e) {
     std::fprintf(stderr, "myxo: %s\n", e.what());

@@ -15,7 +15,9 @@ Model::Model(const ModelParams& params)
     terms_.push_back(std::make_unique<RearEngine>(c.F_e));
   if (contacts_) {
     const double box = p_.domain.periodic ? p_.domain.side : 0.0;
-    terms_.push_back(std::make_unique<SegmentContact>(c.k_c, c.W, box));
+    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box);
+    contact_ = contact.get();
+    terms_.push_back(std::move(contact));
     if (p_.bending_limiter && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));
   }
 }
@@ -60,6 +62,18 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
     accumulate(pop, r, first, last);
     drag_.velocity(frames_, F_, first * N, last * N, v);
   }
+}
+
+std::vector<double> Model::segment_energy(const Population& pop, const Positions& r) {
+  std::vector<double> out(static_cast<size_t>(pop.cells()) * (pop.N - 1), 0.0);
+  if (!contact_) return out;
+  prepare(pop, r);
+  const ForceContext ctx{pop, r, frames_, &grid_};
+  const int cells = pop.cells();
+  const int blocks = (cells + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (int b = 0; b < blocks; ++b) contact_->segment_energy(ctx, b * kBlock, std::min(cells, (b + 1) * kBlock), out);
+  return out;
 }
 
 void Model::forces(const Population& pop, const Positions& r, Positions& F) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "myxo/analysis.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/init.hpp"
 #include "myxo/pipeline.hpp"
@@ -119,11 +120,16 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   auto frame_time = [&](long k) { return k > last ? duration : k * interval; };
   const long total = last + (frame_time(last) < duration - 1e-9 ? 1 : 0);
   int64_t steps_at_frame = 0;
+  // Cluster tracking only when a sink uses the ids.
+  std::unique_ptr<analysis::ClusterTracker> tracker;
+  analysis::ClusterOptions cluster_options;
+  if (opt.needs.cluster) tracker = std::make_unique<analysis::ClusterTracker>();
   for (long k = next_frame; k <= total; ++k) {
     const double t = frame_time(k);
     sim->advance_to(t);
     sim->sync_point();
-    const Frame f = sim->frame(opt.needs.velocity);
+    Frame f = sim->frame(opt.needs.velocity, opt.needs.segment_energy);
+    if (tracker) f.cluster = tracker->next(f, cluster_options);
     result.stats = sim->stats();
     steps_at_frame = step_base + result.stats.accepted;
     if (writer) {

@@ -69,7 +69,7 @@ RunStats Simulation::stats() const {
   return s;
 }
 
-Frame Simulation::frame(bool with_velocity) {
+Frame Simulation::frame(bool with_velocity, bool with_segment_energy) {
   Frame f;
   f.time = t_;
   f.N = pop_.N;
@@ -84,6 +84,10 @@ Frame Simulation::frame(bool with_velocity) {
     Positions v;
     model_.velocity(pop_, pop_.r, v);
     f.velocity.assign(v.data(), v.data() + v.size());
+  }
+  if (with_segment_energy) {
+    omp_set_num_threads(threads_);
+    f.segment_energy = model_.segment_energy(pop_, pop_.r);
   }
   return f;
 }

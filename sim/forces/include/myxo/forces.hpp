@@ -85,7 +85,13 @@ class SegmentContact final : public ForceTerm {
   SegmentContact(double k_c, double W, double box) : k_(k_c), W_(W), box_(box) {}
   std::string name() const override { return "SegmentContact"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  // Strain energy per segment of cells [first, last) (thesis 5.2): each contact's
+  // (1/2) k^c (W - d)^2 split half to each of its two segments. out has cells*(N-1) entries.
+  void segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const;
  private:
+  // Calls fn(own segment start row, contact geometry) for every contact of cell c's segments.
+  template <class Fn>
+  void for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const;
   double k_, W_, box_;
 };
 

@@ -23,6 +23,9 @@ class Model {
   // Total force per particle at r (excluding drag).
   void forces(const Population& pop, const Positions& r, Positions& F);
 
+  // Contact strain energy per segment (J), cells*(N-1) values; zeros without contacts.
+  std::vector<double> segment_energy(const Population& pop, const Positions& r);
+
   const ModelParams& params() const { return p_; }
   std::vector<std::string> term_names() const;
   int evaluations() const { return evaluations_; }
@@ -35,6 +38,7 @@ class Model {
   std::vector<std::unique_ptr<ForceTerm>> terms_;
   AnisotropicDrag drag_;
   bool contacts_;
+  const SegmentContact* contact_ = nullptr;  // owned by terms_
   NeighbourGrid grid_;
   Frames frames_;
   Positions F_;

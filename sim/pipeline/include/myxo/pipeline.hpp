@@ -20,6 +20,8 @@ Population initial_population(const Scenario& s, const ModelParams& m);
 // Which optional fields the sinks need in every frame.
 struct FrameNeeds {
   bool velocity = false;
+  bool segment_energy = false;
+  bool cluster = false;  // tracked cluster ids (analysis), filled in before on_frame
 };
 
 struct RunOptions {

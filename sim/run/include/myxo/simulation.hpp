@@ -47,8 +47,8 @@ class Simulation final : private OdeSystem {
   RunStats stats() const;
   std::vector<std::string> force_terms() const { return model_.term_names(); }
 
-  // A frame of the current state; velocities computed only when asked for.
-  Frame frame(bool with_velocity);
+  // A frame of the current state; velocities and strain energies computed only when asked for.
+  Frame frame(bool with_velocity, bool with_segment_energy = false);
 
   ResumeState resume_state() const;
   void restore(const ResumeState& s);  // positions/directions must already be in the population
