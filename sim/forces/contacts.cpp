@@ -29,9 +29,57 @@ void SegmentContact::for_each_contact(const ForceContext& ctx, int c, Fn&& fn) c
       const Eigen::Vector2d a2 = ctx.r.row(p2).transpose() + shift, b2 = ctx.r.row(p2 + 1).transpose() + shift;
       const ClosestPoints cp = closest_points(a1, b1, a2, b2);
       if (cp.dist2 >= W2) return;
+      if (chapter3_ && !chapter3_keeps(ctx, p1, (s_first ? i : j), p2, (s_first ? j : i), shift, cp.s, cp.t)) return;
       fn(s, ps, s_first, cp, a1, b1);
     });
   }
+}
+
+namespace {
+// Whether point x lies within W of an interior point (0 < u < 1) of segment [a, b].
+bool touches_interior(const Eigen::Vector2d& x, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double W) {
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  if (l2 <= 0) return false;
+  const double u = (x - a).dot(ab) / l2;
+  if (!(u > 0 && u < 1)) return false;
+  return (a + u * ab - x).squaredNorm() < W * W;
+}
+}  // namespace
+
+// The Chapter 3 rules (thesis 3.2, Fig 3.3), applied to a contact between segment 1 (first
+// particle row p1, index i1 in its cell) and segment 2 (p2, i2; shifted by `shift` to the
+// minimum image), closest at parameters s and t. Symmetric in the two segments, so both cells
+// of a pair reach the same verdict.
+bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2,
+                                    const Eigen::Vector2d& shift, double s, double t) const {
+  const int N = ctx.pop.N, spc = N - 1;
+  const bool same_cell = p1 / N == p2 / N;
+  // Fig 3.3A: a contact at the P = 0 end of a segment other than the first is the same contact
+  // as at the P = 1 end of the previous segment: count it once. Exception: that previous
+  // segment is adjacent to the other segment (same cell), so the pair is never checked.
+  if (s == 0 && i1 > 0 && !(same_cell && std::abs(i1 - 1 - i2) < 2)) return false;
+  if (t == 0 && i2 > 0 && !(same_cell && std::abs(i2 - 1 - i1) < 2)) return false;
+  // Fig 3.3B: an end-to-end contact is dropped when the same end also touches an interior
+  // point of a segment adjacent to the other segment (that lateral contact separates the cells).
+  const bool end1 = s == 0 || s == 1, end2 = t == 0 || t == 1;
+  if (!(end1 && end2)) return true;
+  const Eigen::Vector2d x1 = ctx.r.row(s == 0 ? p1 : p1 + 1);
+  const Eigen::Vector2d x2 = ctx.r.row(t == 0 ? p2 : p2 + 1).transpose() + shift;
+  for (int d : {-1, 1}) {
+    const int j2 = i2 + d;  // neighbours of segment 2, in its cell
+    if (j2 >= 0 && j2 < spc && !(same_cell && std::abs(j2 - i1) < 2)) {
+      const int q = p2 + d;
+      if (touches_interior(x1, ctx.r.row(q).transpose() + shift, ctx.r.row(q + 1).transpose() + shift, W_))
+        return false;
+    }
+    const int j1 = i1 + d;  // neighbours of segment 1
+    if (j1 >= 0 && j1 < spc && !(same_cell && std::abs(j1 - i2) < 2)) {
+      const int q = p1 + d;
+      if (touches_interior(x2, ctx.r.row(q), ctx.r.row(q + 1), W_)) return false;
+    }
+  }
+  return true;
 }
 
 void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {

@@ -4,15 +4,19 @@
 
 namespace myxo {
 
-void compute_frames(const Population& pop, const Positions& r, int first, int last, Frames& out) {
+void compute_frames(const Population& pop, const Positions& r, int first, int last, Frames& out, Rules rules) {
+  const bool front = rules == Rules::Chapter3;
   const int N = pop.N;
   for (int c = first; c < last; ++c) {
     const double ke = pop.ke[c];
     for (int i = 0; i < N; ++i) {
       const int p = c * N + i;
       Eigen::Vector2d dir = Eigen::Vector2d::Zero();
-      if (i > 0) dir += r.row(p) - r.row(p - 1);       // l_{i-1}
-      if (i + 1 < N) dir += r.row(p + 1) - r.row(p);   // l_i
+      // Chapter 3 interior particles use only the spring towards the particle in front.
+      const bool use_prev = i > 0 && !(front && i + 1 < N && ke < 0);
+      const bool use_next = i + 1 < N && !(front && i > 0 && ke > 0);
+      if (use_prev) dir += r.row(p) - r.row(p - 1);       // l_{i-1}
+      if (use_next) dir += r.row(p + 1) - r.row(p);       // l_i
       dir *= -ke;
       const double len = dir.norm();
       // A zero-length tangent (a folded cell) has no direction: fall back to the cell axis.
@@ -29,11 +33,13 @@ void compute_frames(const Population& pop, const Positions& r, int first, int la
   }
 }
 
-void AnisotropicDrag::velocity(const Frames& fr, const Positions& F, int row_first, int row_last,
-                               Positions& v) const {
+void AnisotropicDrag::velocity(const Frames& fr, const Positions& F, int row_first, int row_last, Positions& v,
+                               const std::vector<uint8_t>* restricted) const {
+  const bool any = restricted && !restricted->empty();
   for (int p = row_first; p < row_last; ++p) {
     const double ft = fr.t.row(p).dot(F.row(p)), fn = fr.n.row(p).dot(F.row(p));
-    v.row(p) = (ft * inv_t_) * fr.t.row(p) + (fn * inv_n_) * fr.n.row(p);
+    const double inv_n = any && (*restricted)[p] ? inv_restricted_ : inv_n_;
+    v.row(p) = (ft * inv_t_) * fr.t.row(p) + (fn * inv_n) * fr.n.row(p);
   }
 }
 

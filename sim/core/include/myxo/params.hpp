@@ -42,13 +42,33 @@ struct SolverParams {
   double min_step = 1e-12;     // s; a step below this is a numerical failure
 };
 
+// Which chapter's rules: tangent definition and contact rules.
+//   Chapter2: tangent along the average of adjacent springs; contacts as in 2.2 (with the
+//             bending limiter when bending_limiter is set).
+//   Chapter3: tangent towards the particle in front (Fig 3.2); contacts without the doubled
+//             force at shared endpoints and without end-to-end friction (Fig 3.3); no limiter.
+enum class Rules { Chapter2, Chapter3 };
+
+// Lateral restriction (thesis 3.2): particles outside the free leading tip get a normal drag
+// ratio * zeta^t, unless the normal force on them exceeds F_c or an angular spring they belong
+// to bends past alpha_c. Re-evaluated between accepted steps.
+struct RestrictionParams {
+  bool enabled = false;
+  int free_tip = 3;             // N_f particles at the leading pole
+  double drag_ratio = 1e6;      // restricted zeta^n / zeta^t
+  double F_c = 200e-12;         // critical normal force, N
+  double alpha_c = 0.7853981633974483;  // critical bend, rad (pi/4)
+};
+
 struct ModelParams {
   CellParams cell;
   ReversalParams reversal;
   DomainParams domain;
   SolverParams solver;
   bool contacts = true;         // segment-segment collisions between and within cells
-  bool bending_limiter = true;  // Chapter 2 r_i / r_{i+2} limiter
+  bool bending_limiter = true;  // Chapter 2 r_i / r_{i+2} limiter (ignored with Chapter 3 rules)
+  Rules rules = Rules::Chapter2;
+  RestrictionParams restriction;
 
   double max_step() const {
     return solver.max_step > 0 ? solver.max_step : cell.W / (4.0 * cell.v_b);

@@ -17,6 +17,7 @@ struct Population {
   std::vector<int> ke;               // engine direction per cell: +1 (particle 0 leads) or -1
   std::vector<double> t_last_reversal;  // s
   std::vector<double> T_R;              // current reversal interval per cell, s (inf: never)
+  std::vector<uint8_t> restricted;      // per particle: lateral restriction on (Chapter 3); empty: none
 
   int cells() const { return static_cast<int>(ke.size()); }
   int particles() const { return static_cast<int>(r.rows()); }

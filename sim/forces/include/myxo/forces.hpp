@@ -82,7 +82,10 @@ class RearEngine final : public ForceTerm {
 // split (1-P), P over the segment ends. Needs ctx.grid.
 class SegmentContact final : public ForceTerm {
  public:
-  SegmentContact(double k_c, double W, double box) : k_(k_c), W_(W), box_(box) {}
+  // chapter3: the improved rules of thesis 3.2 (Fig 3.3): no doubled force at a shared
+  // endpoint and no end-to-end contact next to a lateral one.
+  SegmentContact(double k_c, double W, double box, bool chapter3 = false)
+      : k_(k_c), W_(W), box_(box), chapter3_(chapter3) {}
   std::string name() const override { return "SegmentContact"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   // Strain energy per segment of cells [first, last) (thesis 5.2): each contact's
@@ -92,7 +95,10 @@ class SegmentContact final : public ForceTerm {
   // Calls fn(own segment start row, contact geometry) for every contact of cell c's segments.
   template <class Fn>
   void for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const;
+  bool chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2, const Eigen::Vector2d& shift,
+                      double s, double t) const;
   double k_, W_, box_;
+  bool chapter3_;
 };
 
 // Chapter 2 limiter: pushes r_i and r_{i+2} apart when closer than W.
@@ -105,16 +111,24 @@ class BendingLimiter final : public ForceTerm {
   double k_, W_;
 };
 
-// Chapter 2 tangent: direction of -k^e (l_{i-1} + l_i), ends -k^e l_1, -k^e l_{N-1}.
-void compute_frames(const Population& pop, const Positions& r, int first, int last, Frames& out);
+// Tangents and normals. Chapter 2: t_i along -k^e (l_{i-1} + l_i). Chapter 3 (Fig 3.2):
+// towards the particle in front, -k^e l_{i-1} or -k^e l_i (docs/MODEL.md D15). Ends (both):
+// -k^e l_1 and -k^e l_{N-1}.
+void compute_frames(const Population& pop, const Positions& r, int first, int last, Frames& out,
+                    Rules rules = Rules::Chapter2);
 
 // Anisotropic overdamped drag (thesis 2.2): v = (t.F/zeta^t) t + (n.F/zeta^n) n.
+// With lateral restriction (thesis 3.2, `LateralRestriction`) a restricted particle has
+// zeta^n = drag_ratio * zeta^t.
 class AnisotropicDrag {
  public:
-  AnisotropicDrag(double zeta_t, double zeta_n) : inv_t_(1.0 / zeta_t), inv_n_(1.0 / zeta_n) {}
-  void velocity(const Frames& fr, const Positions& F, int row_first, int row_last, Positions& v) const;
+  AnisotropicDrag(double zeta_t, double zeta_n, double restricted_ratio = 1.0)
+      : inv_t_(1.0 / zeta_t), inv_n_(1.0 / zeta_n), inv_restricted_(1.0 / (restricted_ratio * zeta_t)) {}
+  // restricted: per-particle flags, or nullptr / empty for none.
+  void velocity(const Frames& fr, const Positions& F, int row_first, int row_last, Positions& v,
+                const std::vector<uint8_t>* restricted = nullptr) const;
  private:
-  double inv_t_, inv_n_;
+  double inv_t_, inv_n_, inv_restricted_;
 };
 
 }  // namespace myxo
