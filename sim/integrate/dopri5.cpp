@@ -22,6 +22,28 @@ constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -
                  e6 = 22.0 / 525, e7 = -1.0 / 40;
 }  // namespace
 
+void Dopri5::detect_stiffness(double h_lambda, double t) {
+  last_h_lambda_ = h_lambda;
+  if (h_lambda > 3.25) {
+    nonstiff_ = 0;
+    if (++stiff_count_ >= 15 && !stiff_detected_) {
+      stiff_detected_ = true;
+      stiff_time_ = t;
+    }
+  } else if (++nonstiff_ == 6) {
+    stiff_count_ = 0;
+  }
+}
+
+std::string Dopri5::advice() const {
+  if (!stiff_detected_) return "";
+  std::ostringstream msg;
+  msg << "the problem became stiff at t = " << stiff_time_
+      << " s (Dormand-Prince held at its stability limit, h |lambda| > 3.25 for 15 steps): "
+         "the stiff integrator (solver.integrator = \"rosenbrock\") would be faster";
+  return msg.str();
+}
+
 Dopri5::Dopri5(double atol, double max_step, double initial_step, double min_step)
     : atol_(atol), max_step_(max_step), min_step_(min_step) {
   h_ = std::min(initial_step, max_step);
@@ -57,10 +79,14 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     ynew_ = y + h * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
     sys.rhs(t + h, ynew_, k7_);
     stats_.rhs_evaluations += 6;
+    // Stiffness estimate (Hairer's DOPRI5): k7 and k6 are f at t+h at y_new and at
+    // the stage-6 point, so h |lambda| ~ h ||k7 - k6|| / ||y_new - y_stage6||.
+    const double st_num = (k7_ - k6_).squaredNorm(), st_den = (ynew_ - ytmp_).squaredNorm();
     ytmp_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
     const double err = ytmp_.cwiseAbs().maxCoeff() / atol_;
     if (std::isfinite(err) && err <= 1.0 && ynew_.allFinite()) {
       ++stats_.accepted;
+      detect_stiffness(st_den > 0 ? h * std::sqrt(st_num / st_den) : 0.0, t + h);
       t += h;
       y.swap(ynew_);
       k1_.swap(k7_);
@@ -76,12 +102,6 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     const double fac = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.1;
     h *= fac;
   }
-}
-
-std::unique_ptr<Integrator> make_integrator(const SolverParams& solver, double max_step) {
-  if (solver.integrator == "dopri5")
-    return std::make_unique<Dopri5>(solver.atol, max_step, solver.initial_step, solver.min_step);
-  throw std::invalid_argument("unknown integrator '" + solver.integrator + "'; allowed: dopri5");
 }
 
 }  // namespace myxo

@@ -39,6 +39,9 @@ class Integrator {
   virtual double step(OdeSystem& sys, double& t, Positions& y, double h_max) = 0;
   // Forget cached derivatives: call after the system changed discontinuously (an event).
   virtual void reset() = 0;
+  // A hint for the user about the choice of integrator (e.g. "the problem is stiff:
+  // the stiff integrator would be faster"); empty when there is nothing to say.
+  virtual std::string advice() const { return ""; }
 
   double next_step() const { return h_; }
   void set_next_step(double h) { h_ = h; }
@@ -49,9 +52,9 @@ class Integrator {
   StepStats stats_;
 };
 
-// "dopri5": Dormand-Prince 5(4) with absolute error control (max norm over
-// coordinates <= atol) and the thesis's maximum step. Throws std::invalid_argument
-// for an unknown name.
+// "dopri5": Dormand-Prince 5(4); "rosenbrock": ROS34PW2 Rosenbrock-W (stiff,
+// rosenbrock.hpp). Both: absolute error control (max norm over coordinates <= atol)
+// and the thesis's maximum step. Throws std::invalid_argument for an unknown name.
 std::unique_ptr<Integrator> make_integrator(const SolverParams& solver, double max_step);
 
 }  // namespace myxo

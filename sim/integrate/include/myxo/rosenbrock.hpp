@@ -1,0 +1,65 @@
+#pragma once
+// "rosenbrock": ROS34PW2, a 4-stage, order-3, L-stable, stiffly accurate
+// Rosenbrock-W method with an embedded order-2 solution (Rang & Angermann,
+// BIT Numer. Math. 45 (2005) 761-787; coefficients as in PETSc TSROSWRA34PW2).
+// Being a W-method it keeps order 3 with any Jacobian approximation, so the
+// Jacobian is only an approximation and is reused over several steps.
+//
+// Jacobian: block diagonal with one 2n x 2n block per OdeSystem::block_rows()
+// = n rows (one cell), by coloured forward differences: coordinate k of every
+// block is perturbed at once, so all blocks cost 2n extra rhs evaluations
+// (counted in stats().rhs_evaluations). Coupling between blocks (contacts)
+// leaks into the blocks slightly; the W-method tolerates it. Stage systems
+// (I/(h gamma) - J_c) u = r are solved cell by cell with a dense LU.
+//
+// Error control as Dopri5: max norm over coordinates of (y - y_embedded) <= atol
+// (absolute, m), step at most max_step. A step with a non-finite error estimate
+// or state is never accepted. The system is treated as autonomous (the time
+// argument is passed to rhs but df/dt is neglected): true for the myxo model.
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <vector>
+
+#include "myxo/integrator.hpp"
+
+namespace myxo {
+
+class Rosenbrock final : public Integrator {
+ public:
+  // jacobian_max_age: accepted steps a Jacobian may be reused for (>= 1). A rejected
+  // step with a Jacobian that is not fresh recomputes it before the retry.
+  Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = 4);
+  std::string name() const override { return "rosenbrock"; }
+  double step(OdeSystem& sys, double& t, Positions& y, double h_max) override;
+  // The Jacobian is kept (a W-method needs only an approximation): events change
+  // the model's derivative only weakly (an engine reversal flips a 2e-5 N/m term).
+  void reset() override {}
+  // Discards the Jacobian: the next step recomputes it.
+  void invalidate_jacobian() { jac_age_ = -1; }
+
+  long jacobian_evaluations() const { return jac_evals_; }
+  long factorizations() const { return factorizations_; }
+  // Largest scaled error estimate (err/atol) of any accepted step: always finite and <= 1.
+  double max_accepted_error() const { return max_accepted_err_; }
+
+ private:
+  void compute_jacobian(OdeSystem& sys, double t, const Positions& y);
+  void factorize(double h);
+  void solve_in_place(Positions& r);  // r <- (I/(h gamma) - J)^{-1} r, block by block
+
+  double atol_, max_step_, min_step_;
+  int jac_max_age_;
+  int jac_age_ = -1;      // accepted steps since the Jacobian was computed; -1: none
+  double h_factored_ = 0; // step the LU factors belong to (0: none)
+  long jac_evals_ = 0, factorizations_ = 0;
+  double max_accepted_err_ = 0;
+
+  int nb_ = 0;       // block size (coordinates)
+  int blocks_ = 0;
+  Eigen::MatrixXd J_;  // nb x (nb * blocks): block c in columns [c*nb, (c+1)*nb)
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> lu_;
+  Positions f0_, ytmp_, ftmp_, ynew_, err_;
+  Positions u_[4];
+};
+
+}  // namespace myxo

@@ -1,0 +1,194 @@
+// ROS34PW2 Rosenbrock-W method with a coloured finite-difference block Jacobian.
+// Tableau: Rang & Angermann (2005), Table "ROS34PW2"; the same numbers as PETSc's
+// TSROSWRA34PW2 (src/ts/impls/rosw/rosw.c). Implemented in the transformed form of
+// Hairer & Wanner, Solving ODEs II, IV.7 (Eq. 7.25), which needs no J*v products:
+//   (I/(h g) - J) U_i = f(y + sum_j a_ij U_j) + sum_j (c_ij / h) U_j,
+//   y1 = y + sum_i m_i U_i,   err = sum_i (m_i - mhat_i) U_i,
+// with a = alpha Gamma^-1, c = diag(Gamma)^-1 - Gamma^-1, m = b Gamma^-1.
+#include "myxo/rosenbrock.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace myxo {
+
+namespace {
+constexpr int S = 4;
+constexpr double g = 4.3586652150845900e-01;  // gamma_ii
+
+struct Tableau {
+  double a[S][S] = {}, c[S][S] = {}, m[S] = {}, e[S] = {}, alpha[S] = {};
+  Tableau() {
+    Eigen::Matrix4d A, G;
+    A << 0, 0, 0, 0,                                          //
+        8.7173304301691801e-01, 0, 0, 0,                      //
+        8.4457060015369423e-01, -1.1299064236484185e-01, 0, 0,  //
+        0, 0, 1, 0;
+    G << g, 0, 0, 0,                                                                   //
+        -8.7173304301691801e-01, g, 0, 0,                                              //
+        -9.0338057013044082e-01, 5.4180672388095326e-02, g, 0,                         //
+        2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, g;
+    Eigen::RowVector4d b, bhat;
+    b << 2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, 4.3586652150845900e-01;
+    bhat << 3.7810903145819369e-01, -9.6042292212423178e-02, 5.0000000000000000e-01, 2.1793326075422950e-01;
+    const Eigen::Matrix4d Gi = G.inverse();  // lower triangular, well conditioned
+    const Eigen::Matrix4d At = A * Gi;
+    const Eigen::RowVector4d mt = b * Gi, mh = bhat * Gi;
+    for (int i = 0; i < S; ++i) {
+      alpha[i] = A.row(i).sum();
+      m[i] = mt(i);
+      e[i] = mt(i) - mh(i);
+      for (int j = 0; j < i; ++j) {
+        a[i][j] = At(i, j);
+        c[i][j] = -Gi(i, j);
+      }
+    }
+  }
+};
+const Tableau& tableau() {
+  static const Tableau tab;
+  return tab;
+}
+}  // namespace
+
+Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age)
+    : atol_(atol), max_step_(max_step), min_step_(min_step), jac_max_age_(std::max(1, jacobian_max_age)) {
+  h_ = std::min(initial_step, max_step);
+}
+
+void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) {
+  const int n = static_cast<int>(y.size());
+  const int br = sys.block_rows();
+  const int rows = static_cast<int>(y.rows());
+  nb_ = (br > 0 && rows % br == 0) ? 2 * br : n;
+  blocks_ = n / nb_;
+  if (J_.rows() != nb_ || J_.cols() != n) J_.resize(nb_, n);
+  if (static_cast<int>(lu_.size()) != blocks_) lu_.assign(blocks_, Eigen::PartialPivLU<Eigen::MatrixXd>(nb_));
+  // Increment per block: sqrt(eps) times the block's coordinate scale (the
+  // perturbation is then resolved to ~1e-8 relative to the distances in the block).
+  const double sq = std::sqrt(std::numeric_limits<double>::epsilon());
+  const double* y0 = y.data();
+  std::vector<double> delta(static_cast<size_t>(n));
+  for (int c = 0; c < blocks_; ++c) {
+    double typ = 1e3 * atol_;
+    for (int k = 0; k < nb_; ++k) typ = std::max(typ, std::abs(y0[c * nb_ + k]));
+    for (int k = 0; k < nb_; ++k) {
+      const int i = c * nb_ + k;
+      const double yi = y0[i], yp = yi + sq * std::max(typ, std::abs(yi));
+      delta[static_cast<size_t>(i)] = yp - yi;  // exactly representable increment
+    }
+  }
+  for (int k = 0; k < nb_; ++k) {
+    ytmp_ = y;
+    double* yp = ytmp_.data();
+    for (int c = 0; c < blocks_; ++c) yp[c * nb_ + k] += delta[static_cast<size_t>(c * nb_ + k)];
+    sys.rhs(t, ytmp_, ftmp_);
+    ++stats_.rhs_evaluations;
+    const double *f1 = ftmp_.data(), *f0 = f0_.data();
+    for (int c = 0; c < blocks_; ++c) {
+      const double inv = 1.0 / delta[static_cast<size_t>(c * nb_ + k)];
+      for (int i = 0; i < nb_; ++i) J_(i, c * nb_ + k) = (f1[c * nb_ + i] - f0[c * nb_ + i]) * inv;
+    }
+  }
+  ++jac_evals_;
+  jac_age_ = 0;
+  h_factored_ = 0;
+}
+
+void Rosenbrock::factorize(double h) {
+  const double d = 1.0 / (h * g);
+#pragma omp parallel if (blocks_ > 64)
+  {
+    Eigen::MatrixXd M(nb_, nb_);
+#pragma omp for schedule(static)
+    for (int c = 0; c < blocks_; ++c) {
+      M = -J_.middleCols(static_cast<Eigen::Index>(c) * nb_, nb_);
+      M.diagonal().array() += d;
+      lu_[static_cast<size_t>(c)].compute(M);
+    }
+  }
+  h_factored_ = h;
+  ++factorizations_;
+}
+
+void Rosenbrock::solve_in_place(Positions& r) {
+  double* data = r.data();
+#pragma omp parallel if (blocks_ > 64)
+  {
+    Eigen::VectorXd b(nb_);
+#pragma omp for schedule(static)
+    for (int c = 0; c < blocks_; ++c) {
+      Eigen::Map<Eigen::VectorXd> x(data + static_cast<Eigen::Index>(c) * nb_, nb_);
+      b = x;
+      x = lu_[static_cast<size_t>(c)].solve(b);
+    }
+  }
+}
+
+double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
+  const Tableau& T = tableau();
+  const auto rows = y.rows();
+  for (Positions* p : {&f0_, &ytmp_, &ftmp_, &ynew_, &err_, &u_[0], &u_[1], &u_[2], &u_[3]})
+    if (p->rows() != rows) p->resize(rows, 2);
+  if (J_.cols() != y.size()) jac_age_ = -1;
+
+  sys.rhs(t, y, f0_);  // stage 1; reused by the Jacobian and by retries after a rejection
+  ++stats_.rhs_evaluations;
+  double h = std::min({h_, max_step_, h_max});
+  bool last_rejected = false;
+  for (;;) {
+    if (h < min_step_) {
+      std::ostringstream msg;
+      msg << "Rosenbrock step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
+      throw IntegrationError(msg.str());
+    }
+    if (jac_age_ < 0 || jac_age_ >= jac_max_age_) compute_jacobian(sys, t, y);
+    if (h != h_factored_) factorize(h);
+    const double inv_h = 1.0 / h;
+    for (int i = 0; i < S; ++i) {
+      Positions& u = u_[i];
+      if (i == 0) {
+        u = f0_;
+      } else {
+        ytmp_ = y;
+        for (int j = 0; j < i; ++j) ytmp_ += T.a[i][j] * u_[j];
+        sys.rhs(t + T.alpha[i] * h, ytmp_, u);
+        ++stats_.rhs_evaluations;
+        for (int j = 0; j < i; ++j) u += (T.c[i][j] * inv_h) * u_[j];
+      }
+      solve_in_place(u);
+    }
+    ynew_ = y;
+    err_.setZero();
+    for (int i = 0; i < S; ++i) {
+      ynew_ += T.m[i] * u_[i];
+      err_ += T.e[i] * u_[i];
+    }
+    const double err = err_.cwiseAbs().maxCoeff() / atol_;
+    if (std::isfinite(err) && err <= 1.0 && ynew_.allFinite()) {
+      ++stats_.accepted;
+      ++jac_age_;
+      max_accepted_err_ = std::max(max_accepted_err_, err);
+      t += h;
+      y.swap(ynew_);
+      // Embedded solution of order 2: local error ~ h^3.
+      double fac = err > 0 ? 0.9 * std::pow(err, -1.0 / 3.0) : 5.0;
+      fac = std::min(last_rejected ? 1.0 : 5.0, std::max(0.2, fac));
+      h_ = std::min(max_step_, h * fac);
+      return h;
+    }
+    ++stats_.rejected;
+    last_rejected = true;
+    const bool finite = std::isfinite(err) && ynew_.allFinite();
+    // A large error with an old Jacobian may be the Jacobian's fault (the mobility
+    // turns with the cell): recompute it. Ordinary accuracy rejections keep it.
+    if (jac_age_ > 0 && (!finite || err > 10.0)) jac_age_ = -1;
+    h *= finite ? std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0)) : 0.1;
+  }
+}
+
+}  // namespace myxo
