@@ -1,0 +1,237 @@
+// Integrators: the stiff Rosenbrock-W method against Dormand-Prince on a linear
+// stiff ODE and on the myxo model; Dormand-Prince stiffness detection.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "myxo/dopri5.hpp"
+#include "myxo/init.hpp"
+#include "myxo/model.hpp"
+#include "myxo/rosenbrock.hpp"
+#include "myxo/simulation.hpp"
+
+using namespace myxo;
+
+namespace {
+
+// y' = A_r y per row r (2x2 block), eigenvalues -1 and -1e4, eigenvectors at
+// angles th_r and th_r + 1 (not orthogonal: a non-normal block).
+struct LinearStiff final : OdeSystem {
+  int rows;
+  std::vector<Eigen::Matrix2d> A, V;
+  long calls = 0;
+  explicit LinearStiff(int n) : rows(n) {
+    for (int r = 0; r < n; ++r) {
+      const double th = 0.3 + 0.7 * r;
+      Eigen::Matrix2d v;
+      v << std::cos(th), std::cos(th + 1), std::sin(th), std::sin(th + 1);
+      V.push_back(v);
+      A.push_back(v * Eigen::Vector2d(-1.0, -1e4).asDiagonal() * v.inverse());
+    }
+  }
+  void rhs(double, const Positions& y, Positions& f) override {
+    ++calls;
+    f.resize(y.rows(), 2);
+    for (int r = 0; r < rows; ++r) f.row(r) = (A[r] * y.row(r).transpose()).transpose();
+  }
+  int block_rows() const override { return 1; }
+  Positions exact(const Positions& y0, double t) const {
+    Positions y(rows, 2);
+    for (int r = 0; r < rows; ++r)
+      y.row(r) = (V[r] * Eigen::Vector2d(std::exp(-t), std::exp(-1e4 * t)).asDiagonal() * V[r].inverse() *
+                  y0.row(r).transpose())
+                     .transpose();
+    return y;
+  }
+};
+
+Positions linear_start(int rows) {
+  Positions y(rows, 2);
+  for (int r = 0; r < rows; ++r) y.row(r) << 1.0 + 0.1 * r, -0.5 + 0.2 * r;
+  return y;
+}
+
+double integrate(Integrator& integ, OdeSystem& sys, Positions& y, double t_end) {
+  double t = 0;
+  while (t < t_end) integ.step(sys, t, y, t_end - t);
+  return t;
+}
+
+// The myxo model as an OdeSystem, for looking at an integrator directly.
+struct ModelSystem final : OdeSystem {
+  Model model;
+  Population pop;
+  ModelSystem(const ModelParams& m, Population p) : model(m), pop(std::move(p)) {}
+  void rhs(double, const Positions& y, Positions& f) override { model.velocity(pop, y, f); }
+  int block_rows() const override { return pop.N; }
+};
+
+ModelParams single_cell(double k_a, const char* integrator, double atol) {
+  ModelParams m;
+  m.cell.k_a = k_a;
+  m.domain.periodic = false;
+  m.reversal.enabled = false;
+  m.solver.integrator = integrator;
+  m.solver.atol = atol;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("linear stiff ODE: rosenbrock error within tolerance-proportional bounds, far fewer steps than dopri5") {
+  LinearStiff sys(4);
+  const Positions y0 = linear_start(4);
+  const double t_end = 3.0;
+  const Positions exact = sys.exact(y0, t_end);
+  double previous_error = 0;
+  // Order 3: the smooth e^-t mode needs h ~ atol^(1/3), so the advantage narrows as atol shrinks.
+  const std::pair<double, int> cases[] = {{1e-5, 50}, {1e-7, 15}, {1e-9, 3}};
+  for (const auto& [atol, fewer] : cases) {
+    CAPTURE(atol);
+    Rosenbrock ros(atol, 1.0, 1e-4, 1e-14);
+    Dopri5 dp(atol, 1.0, 1e-4, 1e-14);
+    Positions yr = y0, yd = y0;
+    sys.calls = 0;
+    integrate(ros, sys, yr, t_end);
+    CHECK(sys.calls == ros.stats().rhs_evaluations);  // finite-difference Jacobian calls included
+    integrate(dp, sys, yd, t_end);
+    const double err_r = (yr - exact).cwiseAbs().maxCoeff(), err_d = (yd - exact).cwiseAbs().maxCoeff();
+    MESSAGE("atol " << atol << ": rosenbrock err " << err_r << " in " << ros.stats().accepted << " steps ("
+                    << ros.stats().rejected << " rejected); dopri5 err " << err_d << " in " << dp.stats().accepted);
+    CHECK(err_r <= 20 * atol);
+    CHECK(err_r > 0);
+    CHECK(err_d <= 20 * atol);
+    // dopri5 is held to h <= 3.3e-4 s by the -1e4 eigenvalue: ~9000 steps.
+    CHECK(dp.stats().accepted > 8000);
+    CHECK(ros.stats().accepted * fewer < dp.stats().accepted);
+    CHECK(ros.max_accepted_error() <= 1.0);
+    // error decreases with the tolerance
+    if (previous_error > 0) CHECK(err_r < 0.5 * previous_error);
+    previous_error = err_r;
+  }
+}
+
+TEST_CASE("rosenbrock never accepts a step with a non-finite error: it stops with IntegrationError") {
+  // f is NaN beyond t = 1: no step may end (or be evaluated) past it and be accepted.
+  struct Singular final : OdeSystem {
+    void rhs(double t, const Positions& y, Positions& f) override {
+      f = -y;
+      if (t > 1.0) f.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    int block_rows() const override { return 1; }
+  } sys;
+  Rosenbrock ros(1e-8, 0.5, 1e-3, 1e-10);
+  Positions y = Positions::Ones(3, 2);
+  double t = 0;
+  CHECK_THROWS_AS(
+      {
+        for (int i = 0; i < 100000; ++i) ros.step(sys, t, y, 10.0 - t);
+      },
+      IntegrationError);
+  CHECK(y.allFinite());
+  CHECK(t <= 1.0);
+  CHECK(std::isfinite(ros.max_accepted_error()));
+  CHECK(ros.max_accepted_error() <= 1.0);
+}
+
+TEST_CASE("make_integrator knows dopri5 and rosenbrock") {
+  SolverParams s;
+  s.integrator = "rosenbrock";
+  CHECK(make_integrator(s, 1.0)->name() == "rosenbrock");
+  s.integrator = "dopri5";
+  CHECK(make_integrator(s, 1.0)->name() == "dopri5");
+  s.integrator = "euler";
+  CHECK_THROWS_AS(make_integrator(s, 1.0), std::invalid_argument);
+}
+
+TEST_CASE("one free cell with rosenbrock: glides at v_b, matches a tight dopri5 reference, 1/20 of the steps") {
+  const double atol = 2.5e-10;
+  for (double k_a : {1e-15, 1e-14}) {
+    CAPTURE(k_a);
+    ModelParams mr = single_cell(k_a, "rosenbrock", atol);
+    const Population start = init::straight(mr.cell, 0.1, 0.3);
+    Simulation ros(mr, start, 1, 1);
+    ros.advance_to(10.0);  // let the offset relax
+    const Eigen::Vector2d a = ros.population().r.row(0);
+    ros.advance_to(70.0);
+    const Eigen::Vector2d b = ros.population().r.row(0);
+    CHECK((b - a).norm() / 60.0 == doctest::Approx(mr.cell.v_b).epsilon(0.01));
+
+    ModelParams md = single_cell(k_a, "dopri5", atol);
+    Simulation dp(md, start, 1, 1);
+    dp.advance_to(10.0);
+    dp.advance_to(70.0);
+    ModelParams mref = single_cell(k_a, "dopri5", 2.5e-13);
+    Simulation ref(mref, start, 1, 1);
+    ref.advance_to(10.0);
+    ref.advance_to(70.0);
+
+    const double err = (ros.population().r - ref.population().r).rowwise().norm().maxCoeff();
+    const double err_dp = (dp.population().r - ref.population().r).rowwise().norm().maxCoeff();
+    MESSAGE("k_a " << k_a << ": rosenbrock " << ros.stats().accepted << " steps (" << ros.stats().rejected
+                   << " rejected, " << ros.stats().rhs_evaluations << " rhs), error " << err / atol
+                   << " atol; dopri5 " << dp.stats().accepted << " steps, error " << err_dp / atol << " atol");
+    CHECK(err <= 5 * atol);
+    CHECK(ros.stats().accepted * 20 <= dp.stats().accepted);
+  }
+}
+
+TEST_CASE("a 20-cell periodic population with contacts runs stably with rosenbrock") {
+  ModelParams m;  // Table 2.1, rigid, reversals on
+  m.domain.periodic = true;
+  m.domain.side = 20e-6;
+  m.solver.integrator = "rosenbrock";
+  Rng rng(5);
+  const Population start = init::random(m.cell, 20, m.domain.side, false, rng);
+  Simulation sim(m, start, 3, 1);
+  CHECK_NOTHROW(sim.advance_to(120.0));
+  CHECK(sim.population().r.allFinite());
+  CHECK(sim.stats().reversals > 0);
+  // contacts keep cells apart: no cell has passed through another
+  CHECK(init::min_separation(sim.population(), m.domain.side) > 0.5 * m.cell.W);
+  MESSAGE("20 cells, 120 s: " << sim.stats().accepted << " steps, " << sim.stats().rejected << " rejected, "
+                              << sim.stats().rhs_evaluations << " rhs");
+
+  // The integrator itself: every accepted error estimate finite and <= 1.
+  ModelParams mi = m;
+  mi.reversal.enabled = false;
+  ModelSystem sys(mi, start);
+  Rosenbrock ros(m.solver.atol, 0.999 * m.max_step(), m.solver.initial_step, m.solver.min_step);
+  Positions y = start.r;
+  double t = 0;
+  while (t < 60.0) {
+    ros.step(sys, t, y, 60.0 - t);
+    sys.pop.r = y;
+    wrap_cells_into_box(sys.pop, m.domain.side);
+    y = sys.pop.r;
+  }
+  CHECK(y.allFinite());
+  CHECK(std::isfinite(ros.max_accepted_error()));
+  CHECK(ros.max_accepted_error() <= 1.0);
+  CHECK(ros.jacobian_evaluations() >= 1);
+  CHECK(ros.jacobian_evaluations() < ros.stats().accepted);  // reused across steps (W-method)
+}
+
+TEST_CASE("dopri5 reports stiffness on a single cell at k^a = 1e-14, not on a non-stiff problem") {
+  ModelParams m = single_cell(1e-14, "dopri5", 2.5e-10);
+  ModelSystem sys(m, init::straight(m.cell, 0.1, 0.3));
+  Dopri5 dp(m.solver.atol, m.max_step(), m.solver.initial_step, m.solver.min_step);
+  Positions y = sys.pop.r;
+  CHECK_FALSE(dp.stiff_detected());
+  CHECK(dp.advice().empty());
+  integrate(dp, sys, y, 5.0);
+  MESSAGE("last h*|lambda| estimate " << dp.last_h_lambda());
+  CHECK(dp.stiff_detected());
+  CHECK(dp.advice().find("rosenbrock") != std::string::npos);
+
+  struct Decay final : OdeSystem {
+    void rhs(double, const Positions& y, Positions& f) override { f = -y; }
+  } decay;
+  Dopri5 calm(1e-10, 10.0, 1e-3, 1e-14);
+  Positions z = Positions::Ones(2, 2);
+  integrate(calm, decay, z, 5.0);
+  CHECK_FALSE(calm.stiff_detected());
+  CHECK(calm.advice().empty());
+}
