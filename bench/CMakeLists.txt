@@ -10,3 +10,8 @@ add_dependencies(bench bench_sim)
 add_executable(bench_render EXCLUDE_FROM_ALL bench_render.cpp)
 target_link_libraries(bench_render PRIVATE myxo_render)
 add_dependencies(bench bench_render)
+
+# Work-precision comparison of the integrators (see docs/NUMERICS.md).
+add_executable(bench_integrators EXCLUDE_FROM_ALL bench_integrators.cpp)
+target_link_libraries(bench_integrators PRIVATE myxo_init myxo_run)
+add_dependencies(bench bench_integrators)
