@@ -5,7 +5,10 @@
 namespace myxo {
 
 Model::Model(const ModelParams& params)
-    : p_(params), drag_(params.cell.zeta_t(), params.cell.zeta_n()), contacts_(params.contacts) {
+    : p_(params),
+      drag_(params.cell.zeta_t(), params.cell.zeta_n(), params.restriction.drag_ratio),
+      contacts_(params.contacts) {
+  const bool ch3 = p_.rules == Rules::Chapter3;
   const CellParams& c = p_.cell;
   terms_.push_back(std::make_unique<LinearSpring>(c.k_l, c.l0()));
   if (c.N >= 3 && c.k_a > 0) terms_.push_back(std::make_unique<AngularSpring>(c.k_a));
@@ -15,10 +18,10 @@ Model::Model(const ModelParams& params)
     terms_.push_back(std::make_unique<RearEngine>(c.F_e));
   if (contacts_) {
     const double box = p_.domain.periodic ? p_.domain.side : 0.0;
-    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box);
+    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box, ch3);
     contact_ = contact.get();
     terms_.push_back(std::move(contact));
-    if (p_.bending_limiter && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));
+    if (p_.bending_limiter && !ch3 && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));
   }
 }
 
@@ -41,7 +44,7 @@ void Model::prepare(const Population& pop, const Positions& r) {
 
 void Model::accumulate(const Population& pop, const Positions& r, int first, int last) {
   const int N = pop.N;
-  compute_frames(pop, r, first, last, frames_);
+  compute_frames(pop, r, first, last, frames_, p_.rules);
   F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
   const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
   for (const auto& t : terms_) t->add(ctx, first, last, F_);
@@ -49,6 +52,9 @@ void Model::accumulate(const Population& pop, const Positions& r, int first, int
 
 namespace {
 constexpr int kBlock = 32;  // cells per work item
+// Below this many blocks one thread does it all: a parallel region per evaluation costs more
+// than it saves for small populations (and much more on a loaded machine).
+constexpr int kMinParallelBlocks = 8;
 }
 
 void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
@@ -56,11 +62,11 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
   if (v.rows() != r.rows()) v.resize(r.rows(), 2);
   const int cells = pop.cells(), N = pop.N;
   const int blocks = (cells + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) if (blocks > 1)
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) {
     const int first = b * kBlock, last = std::min(cells, first + kBlock);
     accumulate(pop, r, first, last);
-    drag_.velocity(frames_, F_, first * N, last * N, v);
+    drag_.velocity(frames_, F_, first * N, last * N, v, &pop.restricted);
   }
 }
 
@@ -71,16 +77,34 @@ std::vector<double> Model::segment_energy(const Population& pop, const Positions
   const ForceContext ctx{pop, r, frames_, &grid_};
   const int cells = pop.cells();
   const int blocks = (cells + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) if (blocks > 1)
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) contact_->segment_energy(ctx, b * kBlock, std::min(cells, (b + 1) * kBlock), out);
   return out;
+}
+
+std::string Model::dominant_term(const Population& pop, const Positions& r, int cell) {
+  prepare(pop, r);
+  compute_frames(pop, r, cell, cell + 1, frames_, p_.rules);
+  const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+  std::string best = "none";
+  double best_f = -1;
+  for (const auto& t : terms_) {
+    Positions F = Positions::Zero(r.rows(), 2);
+    t->add(ctx, cell, cell + 1, F);
+    const double f = F.middleRows(static_cast<Eigen::Index>(cell) * pop.N, pop.N).rowwise().norm().maxCoeff();
+    if (f > best_f) {
+      best_f = f;
+      best = t->name() + " (" + std::to_string(f * 1e12) + " pN)";
+    }
+  }
+  return best;
 }
 
 void Model::forces(const Population& pop, const Positions& r, Positions& F) {
   prepare(pop, r);
   const int cells = pop.cells();
   const int blocks = (cells + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static) if (blocks > 1)
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) accumulate(pop, r, b * kBlock, std::min(cells, (b + 1) * kBlock));
   F = F_;
 }

@@ -20,22 +20,38 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
                                 " particles per cell, the model " + std::to_string(params.cell.N));
   wrap_cells_into_box(pop_, params.domain.periodic ? params.domain.side : 0.0);
   reversals_.initialise(pop_, 0.0, rng_);
+  if (params_.restriction.enabled) update_restriction();
 }
 
 void Simulation::advance_to(double t_end, const std::function<void(double)>& progress) {
   omp_set_num_threads(threads_);
   const auto start = std::chrono::steady_clock::now();
   const double box = params_.domain.periodic ? params_.domain.side : 0.0;
+  const double limit = 0.25 * params_.cell.W * (1 + 1e-9);  // rounding margin: a free cell moves exactly W/4 in a maximum step
   // Stop exactly on t_end; a remainder below 1e-9 of a step is not worth a step.
   while (t_end - t_ > 1e-12 * std::max(1.0, std::abs(t_end))) {
     scratch_ = pop_.r;
+    const double t0 = t_;
     const double h = integrator_->step(*this, t_, pop_.r, t_end - t_);
-    check_step(scratch_, h);
-    const int reversed = reversals_.apply(pop_, t_, rng_);
-    if (reversed > 0) {
-      reversal_count_ += reversed;
-      integrator_->reset();  // the right-hand side changed: cached derivatives are stale
+    const double disp = check_step(scratch_, h);
+    if (disp > limit) {
+      // A particle moved more than W/4 (the thesis's collision-detection bound behind the
+      // maximum step): take the step again, shorter. Only a step below the floor is a failure.
+      pop_.r = scratch_;
+      t_ = t0;
+      integrator_->reset();
+      const double shorter = h * 0.9 * limit / disp;
+      if (shorter < params_.solver.min_step) fail(scratch_, "moves more than W/4 even in a step of " +
+                                                               std::to_string(shorter) + " s");
+      integrator_->set_next_step(shorter);
+      ++displacement_limited_;
+      continue;
     }
+    const int reversed = reversals_.apply(pop_, t_, rng_);
+    bool changed = reversed > 0;
+    reversal_count_ += reversed;
+    if (params_.restriction.enabled) changed |= update_restriction();
+    if (changed) integrator_->reset();  // the right-hand side changed: cached derivatives are stale
     wrap_cells_into_box(pop_, box);  // whole-cell shifts: a symmetry of the equations
     if (progress) progress(t_);
   }
@@ -43,20 +59,63 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
   wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void Simulation::check_step(const Positions& before, double h) {
-  const double limit = 0.25 * params_.cell.W;
+double Simulation::check_step(const Positions& before, double h) {
+  double worst = 0;
   for (int p = 0; p < pop_.particles(); ++p) {
-    const double dx = pop_.r(p, 0) - before(p, 0), dy = pop_.r(p, 1) - before(p, 1);
-    const double disp = std::hypot(dx, dy);
-    if (!(disp <= limit)) {  // also catches NaN
-      std::ostringstream msg;
-      msg << "unstable at t = " << t_ << " s: cell " << p / pop_.N << " particle " << p % pop_.N
-          << (std::isfinite(disp) ? " moved " + std::to_string(disp * 1e6) + " um in one step of " +
-                                        std::to_string(h) + " s (limit W/4)"
-                                  : std::string(" has a non-finite position"));
-      throw IntegrationError(msg.str());
+    const double disp = std::hypot(pop_.r(p, 0) - before(p, 0), pop_.r(p, 1) - before(p, 1));
+    if (!std::isfinite(disp)) {
+      std::ostringstream why;
+      why << "particle " << p % pop_.N << " has a non-finite position after a step of " << h << " s";
+      fail(before, why.str(), p / pop_.N);
+    }
+    worst = std::max(worst, disp);
+  }
+  return worst;
+}
+
+void Simulation::fail(const Positions& before, const std::string& why, int cell) {
+  if (cell < 0) {  // the cell that moved most
+    double worst = -1;
+    for (int p = 0; p < pop_.particles(); ++p) {
+      const double d = std::hypot(pop_.r(p, 0) - before(p, 0), pop_.r(p, 1) - before(p, 1));
+      if (d > worst) {
+        worst = d;
+        cell = p / pop_.N;
+      }
     }
   }
+  std::ostringstream msg;
+  msg << "unstable at t = " << t_ << " s: cell " << cell << " " << why << "; largest force on it: "
+      << model_.dominant_term(pop_, before, cell);
+  throw IntegrationError(msg.str());
+}
+
+bool Simulation::update_restriction() {
+  const RestrictionParams& rp = params_.restriction;
+  const int N = pop_.N;
+  if (pop_.restricted.size() != static_cast<size_t>(pop_.particles())) pop_.restricted.assign(pop_.particles(), 0);
+  model_.forces(pop_, pop_.r, forces_);
+  const Frames& fr = model_.frames();
+  bool changed = false;
+  for (int c = 0; c < pop_.cells(); ++c) {
+    // Particles released by a bend past alpha_c: all three of each such angular spring.
+    std::vector<uint8_t> bent(N, 0);
+    for (int i = 0; i + 2 < N; ++i) {
+      const Eigen::Vector2d l1 = pop_.r.row(c * N + i + 1) - pop_.r.row(c * N + i);
+      const Eigen::Vector2d l2 = pop_.r.row(c * N + i + 2) - pop_.r.row(c * N + i + 1);
+      const double alpha = std::abs(std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2)));
+      if (alpha > rp.alpha_c) bent[i] = bent[i + 1] = bent[i + 2] = 1;
+    }
+    for (int i = 0; i < N; ++i) {
+      const int p = c * N + i;
+      const int from_lead = pop_.ke[c] > 0 ? i : N - 1 - i;  // 0 at the leading pole
+      const double fn = std::abs(fr.n.row(p).dot(forces_.row(p)));
+      const uint8_t r = from_lead >= rp.free_tip && !bent[i] && !(fn > rp.F_c);
+      changed |= pop_.restricted[p] != r;
+      pop_.restricted[p] = r;
+    }
+  }
+  return changed;
 }
 
 RunStats Simulation::stats() const {

@@ -71,7 +71,15 @@ const std::vector<Key>& schema() {
       {"contacts.enabled", Type::Bool, "true, false"},
       {"contacts.bending_limiter", Type::Bool, "true, false"},
 
-      {"solver.integrator", Type::Enum, "dopri5", {"dopri5"}},
+      {"model.rules", Type::Enum, "chapter2, chapter3", {"chapter2", "chapter3"}},
+
+      {"restriction.enabled", Type::Bool, "true, false"},
+      {"restriction.free_tip", Type::Int, "0 .. cell.particles"},
+      {"restriction.critical_force", Type::Float, "> 0 pN"},
+      {"restriction.drag_ratio", Type::Float, ">= 1"},
+      {"restriction.critical_angle", Type::Float, "> 0 and <= 180 degrees"},
+
+      {"solver.integrator", Type::Enum, "dopri5, rosenbrock", {"dopri5", "rosenbrock"}},
       {"solver.atol", Type::Float, "> 0 m"},
       {"solver.max_step", Type::Float, ">= 0 s (0: W/(4 v_b))"},
       {"solver.initial_step", Type::Float, "> 0 s"},
@@ -355,8 +363,15 @@ void validate_as(const Scenario& s, const std::string& o) {
              "domain.density the side is sqrt(init.cells/density))",
          allowed("domain.side"));
 
+  const RestrictionParams& rs = s.model.restriction;
+  check_range(rs.free_tip >= 0 && rs.free_tip <= c.N, o, "restriction.free_tip", rs.free_tip);
+  pos(rs.F_c, "restriction.critical_force", to_pN(rs.F_c));
+  check_range(std::isfinite(rs.drag_ratio) && rs.drag_ratio >= 1, o, "restriction.drag_ratio", rs.drag_ratio);
+  check_range(std::isfinite(rs.alpha_c) && rs.alpha_c > 0 && rs.alpha_c <= M_PI + 1e-12, o,
+              "restriction.critical_angle", to_degree(rs.alpha_c));
+
   const SolverParams& sv = s.model.solver;
-  if (sv.integrator != "dopri5")
+  if (sv.integrator != "dopri5" && sv.integrator != "rosenbrock")
     fail(o, "solver.integrator", "\"" + sv.integrator + "\" is not a known value",
          allowed("solver.integrator"));
   pos(sv.atol, "solver.atol", sv.atol);
@@ -500,6 +515,14 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
 
   s.model.contacts = rd.boolean("contacts.enabled", s.model.contacts);
   s.model.bending_limiter = rd.boolean("contacts.bending_limiter", s.model.bending_limiter);
+  s.model.rules = rd.choice("model.rules", "chapter2") == "chapter3" ? Rules::Chapter3 : Rules::Chapter2;
+
+  RestrictionParams& rs = s.model.restriction;
+  rs.enabled = rd.boolean("restriction.enabled", rs.enabled);
+  rs.free_tip = static_cast<int>(rd.integer("restriction.free_tip", rs.free_tip, 0, 100));
+  rs.F_c = rd.num("restriction.critical_force", to_pN(rs.F_c)) * pN;
+  rs.drag_ratio = rd.num("restriction.drag_ratio", rs.drag_ratio);
+  rs.alpha_c = rd.num("restriction.critical_angle", to_degree(rs.alpha_c)) * degree;
 
   SolverParams& sv = s.model.solver;
   sv.integrator = rd.choice("solver.integrator", sv.integrator);

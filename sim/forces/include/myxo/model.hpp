@@ -26,6 +26,11 @@ class Model {
   // Contact strain energy per segment (J), cells*(N-1) values; zeros without contacts.
   std::vector<double> segment_energy(const Population& pop, const Positions& r);
 
+  // Name of the force term with the largest force on one cell at r (for failure messages).
+  std::string dominant_term(const Population& pop, const Positions& r, int cell);
+  // Tangents and normals of the last evaluation.
+  const Frames& frames() const { return frames_; }
+
   const ModelParams& params() const { return p_; }
   std::vector<std::string> term_names() const;
   int evaluations() const { return evaluations_; }

@@ -46,6 +46,10 @@ class Simulation final : private OdeSystem {
   const ModelParams& params() const { return params_; }
   RunStats stats() const;
   std::vector<std::string> force_terms() const { return model_.term_names(); }
+  // The integrator's word on its own choice (e.g. stiffness detected), or "".
+  std::string integrator_advice() const { return integrator_->advice(); }
+  // Steps taken again because a particle moved more than W/4.
+  long displacement_limited_steps() const { return displacement_limited_; }
 
   // A frame of the current state; velocities and strain energies computed only when asked for.
   Frame frame(bool with_velocity, bool with_segment_energy = false);
@@ -56,7 +60,11 @@ class Simulation final : private OdeSystem {
  private:
   void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
   int block_rows() const override { return pop_.N; }
-  void check_step(const Positions& before, double h);
+  // Largest particle displacement of the step; throws on a non-finite state.
+  double check_step(const Positions& before, double h);
+  [[noreturn]] void fail(const Positions& before, const std::string& why, int cell = -1);
+  // Lateral restriction (thesis 3.2) from the forces at the current state; true if any flag changed.
+  bool update_restriction();
 
   ModelParams params_;
   Population pop_;
@@ -68,7 +76,8 @@ class Simulation final : private OdeSystem {
   double t_ = 0;
   long reversal_count_ = 0;
   double wall_ = 0;
-  Positions scratch_;
+  Positions scratch_, forces_;
+  long displacement_limited_ = 0;
 };
 
 }  // namespace myxo
