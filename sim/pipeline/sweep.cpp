@@ -403,7 +403,7 @@ void plot(const SweepSpec& spec, const std::vector<Job>& jobs, const fs::path& o
     << "set ylabel " << gp_quote("final alignment C (mean over seeds, min/max bars)") << "\n"
     << "set yrange [-1:1]\nset key outside bottom center horizontal\nset grid\n"
     << "set offsets graph 0.05, graph 0.05, 0, 0\n";
-  if (lo > 0 && hi / lo >= 100) g << "set logscale x\nset format x \"%.1e\"\n";
+  if (lo > 0 && hi / lo >= 10) g << "set logscale x\nset format x \"%.1e\"\n";
   g << "plot ";
   for (size_t i = 0; i < labels.size(); ++i)
     g << (i ? ", \\\n     " : "") << gp_quote(dat_path.string()) << " index " << i
