@@ -14,6 +14,7 @@
 #include "myxo/h5md.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/render.hpp"
+#include "myxo/sweep.hpp"
 #include "myxo/units.hpp"
 #include "progress.hpp"
 
@@ -226,6 +227,22 @@ int cmd_analyze(const std::string& trajectory, const std::string& out_dir, doubl
     std::printf("orientation autocorrelation decay time: %s\n",
                 a.decay.reached ? (std::to_string(a.decay.time / 60.0) + " min").c_str() : "not reached");
   std::printf("wrote %s/timeseries.csv, analysis.json%s\n", out_dir.c_str(), plots ? " and PNG plots" : "");
+  return 0;
+}
+
+int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
+  const SweepSpec spec = load_sweep(spec_path);
+  install_interrupt_handler();
+  const size_t total = expand_sweep(spec, out_dir).size();
+  size_t done = 0;
+  const std::vector<SweepRow> rows = run_sweep(spec, out_dir, [&](const SweepRow& r) {
+    ++done;
+    std::printf("[%zu/%zu] %s: %s%s (final C = %.3f, %.0f s)\n", done, total, r.dir.c_str(), r.status.c_str(),
+                r.skipped ? ", skipped" : "", r.final_alignment, r.wall_s);
+    std::fflush(stdout);
+    if (interrupted()) throw Interrupted();
+  });
+  std::printf("wrote %s/table.csv (%zu runs)\n", out_dir.c_str(), rows.size());
   return 0;
 }
 

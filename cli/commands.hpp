@@ -24,6 +24,7 @@ int cmd_render(const std::string& trajectory, const RenderArgs& r, const std::st
 int cmd_calibrate(double k_a, int particles, double length_um, double width_um, double k_linear);
 int cmd_analyze(const std::string& trajectory, const std::string& out_dir, double skip_min,
                 const std::string& orientation, bool plots);
+int cmd_sweep(const std::string& spec_path, const std::string& out_dir);
 int cmd_list();
 
 }  // namespace myxo::cli

@@ -71,6 +71,11 @@ int main(int argc, char** argv) {
   analyze->add_option("--orientation", an_orient, "pole (pole to pole, Ch 2) | leading (leading segment, Ch 4)")->capture_default_str();
   analyze->add_flag("--no-plots", an_no_plots, "CSV and JSON only, no gnuplot PNGs");
 
+  std::string sweep_spec, sweep_out = "sweep";
+  auto* sweep = app.add_subcommand("sweep", "run a parameter sweep (axes x seeds) on all cores into one table; resumes");
+  sweep->add_option("spec", sweep_spec, "sweep spec TOML (docs/SWEEP.md)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--out", sweep_out, "output directory")->capture_default_str();
+
   auto* list = app.add_subcommand("list", "list the shipped scenarios with their descriptions");
 
   try {
@@ -89,6 +94,7 @@ int main(int argc, char** argv) {
     if (*render) return myxo::cli::cmd_render(render_in, render_render, render_out, render_fps, still);
     if (*cal) return myxo::cli::cmd_calibrate(ka, particles, length, width, k_linear);
     if (*analyze) return myxo::cli::cmd_analyze(an_in, an_out, an_skip, an_orient, !an_no_plots);
+    if (*sweep) return myxo::cli::cmd_sweep(sweep_spec, sweep_out);
     if (*list) return myxo::cli::cmd_list();
   } catch (const myxo::ScenarioError& e) {
     std::fprintf(stderr, "myxo: %s\n", e.what());

@@ -72,6 +72,7 @@ std::string summary_json(const Scenario& s, const ModelParams& m, const RunResul
       {"timing", {{"simulated_s", r.simulated}, {"wall_s", r.stats.wall_seconds},
                   {"wall_s_per_simulated_min", sim_min > 0 ? r.stats.wall_seconds / sim_min : 0.0},
                   {"resumed", r.resumed}}},
+      {"integrator_advice", r.advice},
   };
   return j.dump(2);
 }
@@ -150,6 +151,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     if (opt.on_frame) opt.on_frame(f, *sim);
   }
   if (writer) writer->close();
+  result.advice = sim->integrator_advice();
   return result;
 }
 

@@ -38,6 +38,7 @@ struct RunResult {
   int frames = 0;
   double simulated = 0;  // s
   bool resumed = false;
+  std::string advice;  // the integrator's note on its choice (e.g. stiffness detected)
 };
 
 // Runs the scenario to output.duration, emitting a frame at t = 0 and every
