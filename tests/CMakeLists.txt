@@ -23,3 +23,9 @@ foreach(src IN LISTS test_sources)
     MYXO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MYXO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# The myxo command line: exit codes and one-line errors for bad scenarios, and the
+# subcommands producing their outputs.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:myxo>
+  ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
+set_tests_properties(cli PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios")

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# CLI checks run by CTest: bad scenarios fail with exit code 2 and one line naming the file
+# and key; good commands succeed. Usage: cli_test.sh MYXO_BINARY SCRATCH_DIR
+set -u
+myxo=$1
+dir=$2
+rm -rf "$dir" && mkdir -p "$dir"
+fails=0
+expect() {  # expect CODE PATTERN -- command...
+  local code=$1 pattern=$2; shift 3
+  local out rc
+  out=$("$@" 2>&1); rc=$?
+  if [ "$rc" -ne "$code" ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $code), output: $out"; fails=$((fails + 1))
+  else
+    echo "ok: $* -> exit $rc"
+  fi
+}
+printf '[cell]\nspeed = -1\n' > "$dir/range.toml"
+printf '[cell]\nsped = 4\n' > "$dir/unknown.toml"
+printf '[cell]\nspeed = "fast"\n' > "$dir/type.toml"
+printf '[cell\nspeed = 4\n' > "$dir/syntax.toml"
+expect 2 "range.toml: cell.speed: -1 is out of range" -- "$myxo" run "$dir/range.toml" --out "$dir/o"
+expect 2 "unknown.toml: cell.sped: unknown key" -- "$myxo" run "$dir/unknown.toml" --out "$dir/o"
+expect 2 "type.toml: cell.speed" -- "$myxo" movie "$dir/type.toml" --out "$dir/o.mp4"
+expect 2 "syntax.toml:1:" -- "$myxo" run "$dir/syntax.toml" --out "$dir/o"
+expect 2 "cell.speed" -- "$myxo" run demo --set cell.speed=0 --out "$dir/o"
+expect 2 "colouring" -- "$myxo" movie demo --colouring rainbow --out "$dir/o.mp4"
+expect 0 "B = 5.956e-22" -- "$myxo" calibrate-bending --ka 1e-15
+expect 0 "movie-2.10" -- "$myxo" list
+expect 0 "wrote" -- "$myxo" movie demo --set output.duration=0.2 --set init.cells=8 --out "$dir/tiny.mp4"
+expect 0 "wrote" -- "$myxo" run demo --set output.duration=0.2 --set init.cells=8 --out "$dir/run"
+expect 0 "wrote" -- "$myxo" render "$dir/run/trajectory.h5" --colouring cluster --frame 0.2 --out "$dir/still.png"
+[ -s "$dir/tiny.mp4" ] && [ -s "$dir/still.png" ] && [ -s "$dir/run/summary.json" ] || { echo "FAIL: outputs missing"; fails=$((fails + 1)); }
+echo "cli: $((11 - fails)) passed, $fails failed"
+[ "$fails" -eq 0 ]
