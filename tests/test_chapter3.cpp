@@ -11,6 +11,7 @@
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/params.hpp"
 #include "myxo/population.hpp"
+#include "myxo/scenario.hpp"
 #include "myxo/segment.hpp"
 #include "myxo/simulation.hpp"
 
@@ -233,11 +234,12 @@ TEST_CASE("chapter3: an N = 2 rigid rod glides at v_b") {
     const Population& p = sim.population();
     for (int i = 0; i < 2; ++i) {
       const double v = std::hypot(p.r(i, 0) - pop0.r(i, 0), p.r(i, 1) - pop0.r(i, 1)) / T;
-      CHECK(v == doctest::Approx(m.cell.v_b).epsilon(0.01));
+      CAPTURE(v);
+      CHECK(std::abs(v - m.cell.v_b) <= 0.01 * m.cell.v_b);  // explicit: doctest::Approx has scale 1, useless in SI
     }
     // Rigid: the rod keeps its length l0 = L - W within 1%.
     const double len = std::hypot(p.r(1, 0) - p.r(0, 0), p.r(1, 1) - p.r(0, 1));
-    CHECK(len == doctest::Approx(m.cell.l0()).epsilon(0.01));
+    CHECK(std::abs(len - m.cell.l0()) <= 0.01 * m.cell.l0());
   }
 }
 
@@ -282,4 +284,13 @@ TEST_CASE("chapter3: the tangent points to the particle in front (Fig 3.2)") {
     }
     CHECK(ch2_worst > 0.05);  // the Chapter 2 average tangent differs on a bent cell
   }
+}
+
+// BUG (sim/scenario/src/scenario.cpp, validate(), line 367): restriction.free_tip <= cell.particles
+// is checked even when restriction.enabled = false, so the default free_tip = 3 makes every
+// N = 2 scenario (thesis Chapter 4 "perfectly rigid rods", Movies 4.10-4.16) invalid unless it
+// sets an unused free_tip. Fix: check the range only when rs.enabled (or clamp N_f to N in the
+// model, as the thesis's free tip simply is the whole cell when N <= N_f). Skipped until fixed.
+TEST_CASE("chapter3: an N = 2 scenario with restriction off needs no free_tip" * doctest::skip()) {
+  CHECK_NOTHROW(parse_scenario("[cell]\nparticles = 2\nk_angular = 1e-15\n", "n2.toml"));
 }
