@@ -286,11 +286,11 @@ TEST_CASE("chapter3: the tangent points to the particle in front (Fig 3.2)") {
   }
 }
 
-// BUG (sim/scenario/src/scenario.cpp, validate(), line 367): restriction.free_tip <= cell.particles
-// is checked even when restriction.enabled = false, so the default free_tip = 3 makes every
-// N = 2 scenario (thesis Chapter 4 "perfectly rigid rods", Movies 4.10-4.16) invalid unless it
-// sets an unused free_tip. Fix: check the range only when rs.enabled (or clamp N_f to N in the
-// model, as the thesis's free tip simply is the whole cell when N <= N_f). Skipped until fixed.
-TEST_CASE("chapter3: an N = 2 scenario with restriction off needs no free_tip" * doctest::skip()) {
+// restriction.free_tip is only range-checked when restriction is enabled: an N = 2 rod
+// (thesis Chapter 4, Movies 4.10-4.16) without restriction needs no free_tip.
+TEST_CASE("chapter3: an N = 2 scenario with restriction off needs no free_tip") {
   CHECK_NOTHROW(parse_scenario("[cell]\nparticles = 2\nk_angular = 1e-15\n", "n2.toml"));
+  CHECK_THROWS_WITH_AS(
+      parse_scenario("[cell]\nparticles = 2\nk_angular = 1e-15\n[restriction]\nenabled = true\n", "n2r.toml"),
+      doctest::Contains("restriction.free_tip"), ScenarioError);
 }

@@ -364,7 +364,8 @@ void validate_as(const Scenario& s, const std::string& o) {
          allowed("domain.side"));
 
   const RestrictionParams& rs = s.model.restriction;
-  check_range(rs.free_tip >= 0 && rs.free_tip <= c.N, o, "restriction.free_tip", rs.free_tip);
+  if (rs.enabled)  // unused otherwise: an N = 2 rod without restriction needs no free_tip
+    check_range(rs.free_tip >= 0 && rs.free_tip <= c.N, o, "restriction.free_tip", rs.free_tip);
   pos(rs.F_c, "restriction.critical_force", to_pN(rs.F_c));
   check_range(std::isfinite(rs.drag_ratio) && rs.drag_ratio >= 1, o, "restriction.drag_ratio", rs.drag_ratio);
   check_range(std::isfinite(rs.alpha_c) && rs.alpha_c > 0 && rs.alpha_c <= M_PI + 1e-12, o,
