@@ -9,24 +9,18 @@
 #include <vector>
 
 #include "myxo/analysis.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
 using namespace myxo::analysis;
+
+using myxo::test::add_cell;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double um = 1e-6;
 
-// Appends a straight cell of N particles: particle 0 at (x0, y0), the rest along -angle so that
-// with k^e = +1 the cell points (trailing -> leading) along `angle`.
-void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1, double l0 = 0.5 * um) {
-  for (int i = 0; i < f.N; ++i) {
-    f.position.push_back(x0 - i * l0 * std::cos(angle));
-    f.position.push_back(y0 - i * l0 * std::sin(angle));
-  }
-  f.direction.push_back(k);
-}
 
 Frame empty_frame(int N = 10, double t = 0) {
   Frame f;

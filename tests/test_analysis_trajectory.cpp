@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "myxo/analyze.hpp"
+#include "support/test_support.hpp"
 #include "myxo/h5md.hpp"
 
 using namespace myxo;
@@ -24,18 +25,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double um = 1e-6;
 constexpr double v_b = 4 * um / 60;
 
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    dir = fs::temp_directory_path() / ("myxo_test_analysis_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator()(const std::string& name) const { return (dir / name).string(); }
+// Scratch directory for this file's test cases.
+struct Scratch : myxo::test::Scratch {
+  Scratch() : myxo::test::Scratch("myxo_test_analysis_") {}
 };
 
 void add_cell(Frame& f, double x0, double y0, double angle) {

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "myxo/csv_cells.hpp"
+#include "support/test_support.hpp"
 #include "myxo/h5md.hpp"
 
 using namespace myxo;
@@ -23,19 +24,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh per-process scratch directory, removed at exit of each test case.
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    dir = fs::temp_directory_path() / ("myxo_test_io_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator()(const std::string& name) const { return (dir / name).string(); }
+// Scratch directory for this file's test cases.
+struct Scratch : myxo::test::Scratch {
+  Scratch() : myxo::test::Scratch("myxo_test_io_") {}
 };
 
 TrajectoryMeta make_meta(bool periodic, int cells = 3, int N = 4) {

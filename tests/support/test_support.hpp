@@ -1,0 +1,40 @@
+#pragma once
+// Helpers shared by several test files: hand-built frames and scratch directories.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+#include "myxo/frame.hpp"
+
+namespace myxo::test {
+
+// Appends a straight cell of f.N particles: particle 0 at (x0, y0), the rest along -angle, so
+// that with k^e = +1 the cell points (trailing -> leading) along `angle`.
+inline void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1, double l0 = 0.5e-6) {
+  for (int i = 0; i < f.N; ++i) {
+    f.position.push_back(x0 - i * l0 * std::cos(angle));
+    f.position.push_back(y0 - i * l0 * std::sin(angle));
+  }
+  f.direction.push_back(k);
+}
+
+// A fresh per-process scratch directory named after `prefix`, removed when it goes out of scope.
+struct Scratch {
+  std::filesystem::path dir;
+  explicit Scratch(const std::string& prefix) {
+    dir = std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  std::string operator()(const std::string& name) const { return (dir / name).string(); }
+};
+
+}  // namespace myxo::test
