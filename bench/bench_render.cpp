@@ -1,12 +1,13 @@
 // Renderer throughput: ms/frame (median) for 500, 1000, 10000 random cells
 // (N=10) at 1280x720, top and perspective, MSAA 1 vs 4; plus H.264 encode.
-// Build: cmake --build <build> --target bench_render; run: ./bench/bench_render [reps]
+// Build: cmake --build <build> --target bench_render; run: ./bench/bench_render [reps [cells [view]]]
 #include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "myxo/render.hpp"
@@ -29,11 +30,14 @@ static double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
+  const int only_cells = argc > 2 ? std::atoi(argv[2]) : -1;  // for perf/callgrind: one scene size
+  const std::string only_view = argc > 3 ? argv[3] : "";
   std::printf("wall = median wall ms/frame; cpu = median process CPU ms/frame (2 llvmpipe threads)\n");
   std::printf("%-12s %6s %7s %9s %9s %8s\n", "view", "cells", "samples", "wall", "fps", "cpu");
   for (View view : {View::Top, View::Perspective})
     for (int cells : {500, 1000, 10000})
       for (int samples : {1, 4}) {
+        if ((only_cells >= 0 && cells != only_cells) || (!only_view.empty() && only_view != to_string(view))) continue;
         RenderOptions o;
         o.view = view;
         o.samples = samples;

@@ -6,14 +6,15 @@
 namespace myxo::render::detail {
 namespace {
 const char* kVertex = R"(#version 330 core
-layout(location = 0) in vec4 bbox;
-layout(location = 1) in ivec4 id;
+layout(location = 0) in vec2 corner;
+layout(location = 1) in vec4 edges;
+layout(location = 2) in ivec4 id;
 uniform vec4 viewport;
-flat out ivec3 v_id;
+flat out ivec4 v_id;
 void main() {
   vec2 c = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
-  vec2 px = mix(bbox.xy, bbox.zw, c);
-  v_id = id.xyz;
+  vec2 px = corner + c.x * edges.xy + c.y * edges.zw;
+  v_id = id;
   gl_Position = vec4((px - viewport.xy) / viewport.zw * 2.0 - 1.0, 0.0, 1.0);
 }
 )";
@@ -31,7 +32,7 @@ uniform vec4 viewport;
 uniform vec4 clip_rect;
 uniform int clip_mode;
 uniform float axis_z;
-flat in ivec3 v_id;
+flat in ivec4 v_id;
 out vec4 frag;
 
 vec2 world_on_plane(vec2 w, float z) {
@@ -45,59 +46,76 @@ bool outside(vec2 w) {
   return w.x < clip_rect.x || w.x >= clip_rect.z || (clip_mode == 1 && (w.y < clip_rect.y || w.y >= clip_rect.w));
 }
 
+// A quad covers one chunk of consecutive segments [s0, s1]; the nearest
+// segment is searched over the chunk and one neighbour on each side, and a
+// pixel is drawn only by the chunk that owns its nearest segment, so chunks
+// of one cell neither overlap nor leave seams.
 void main() {
   vec2 p = gl_FragCoord.xy;
   int base = v_id.x * 2 * N;
+  int s0 = v_id.w & 255, s1 = v_id.w >> 8;
+  int lo = max(s0 - 1, 0), hi = min(s1 + 1, N - 2);
   // One radius per cell (its variation along a cell under perspective is a
   // few percent), so the loop compares squared distances.
-  vec3 a = texelFetch(points, base).xyz;
-  float best = 1e30, br = a.z;
-  int seg = 0;
+  float br = texelFetch(points, base).z;
+  vec2 a = texelFetch(points, base + lo).xy;
+  float best = 1e30;
+  int seg = lo;
   vec2 bq = vec2(0.0);
-  for (int i = 1; i < N; ++i) {
+  for (int i = lo + 1; i <= hi + 1; ++i) {
     vec2 b = texelFetch(points, base + i).xy;
-    vec2 pa = p - a.xy, ba = b - a.xy;
+    vec2 pa = p - a, ba = b - a;
     vec2 q = pa - ba * clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
     float d2 = dot(q, q);
     if (d2 < best) { best = d2; seg = i - 1; bq = q; }
-    a.xy = b;
+    a = b;
   }
-  float cov = 0.0;
+  bool owned = seg >= s0 && seg <= s1;
+  float cov = 0.0, cov_here = 0.0;  // drawn by this chunk; of the cell at this pixel
   vec3 c = vec3(0.0);
   if (sqrt(best) - br < 0.5) {
     float d = length(bq), re = max(br, 0.5);
-    cov = clamp(re - d + 0.5, 0.0, 1.0) * (br / re);  // sub-pixel cells fade by width
-    c = texelFetch(colours, v_id.y * (N - 1) + seg).rgb;
-    vec3 lead = texelFetch(points, base + (v_id.z != 0 ? 0 : N - 1)).xyz;
-    c *= 1.0 - 0.3 * (1.0 - smoothstep(0.9 * lead.z, 1.8 * lead.z, length(p - lead.xy)));
-    if (shaded != 0) {
-      float rho = min(d / max(br, 1e-3), 1.0);
-      vec3 n = vec3((d > 0.0 ? bq / d : vec2(0.0)) * rho, sqrt(max(1.0 - rho * rho, 0.0)));
-      float diff = max(dot(n, light), 0.0);
-      float spec = pow(max(dot(reflect(-light, n), vec3(0.0, 0.0, 1.0)), 0.0), 40.0);
-      c = min(c * (0.42 + 0.62 * diff) + vec3(0.25 * spec), vec3(1.0));
+    cov_here = clamp(re - d + 0.5, 0.0, 1.0) * (br / re);  // sub-pixel cells fade by width
+    if (owned) {
+      cov = cov_here;
+      c = texelFetch(colours, v_id.y * (N - 1) + seg).rgb;
+      vec3 lead = texelFetch(points, base + (v_id.z != 0 ? 0 : N - 1)).xyz;
+      c *= 1.0 - 0.3 * (1.0 - smoothstep(0.9 * lead.z, 1.8 * lead.z, length(p - lead.xy)));
+      if (shaded != 0) {
+        float rho = min(d / max(br, 1e-3), 1.0);
+        vec3 n = vec3((d > 0.0 ? bq / d : vec2(0.0)) * rho, sqrt(max(1.0 - rho * rho, 0.0)));
+        float diff = max(dot(n, light), 0.0);
+        float spec = pow(max(dot(reflect(-light, n), vec3(0.0, 0.0, 1.0)), 0.0), 40.0);
+        c = min(c * (0.42 + 0.62 * diff) + vec3(0.25 * spec), vec3(1.0));
+      }
+      float band = clamp(d - (br - 1.0) + 0.5, 0.0, 1.0) * clamp((br - 1.5) * 0.5, 0.0, 1.0);
+      c = mix(c, c * 0.55, band);
+      if (clip_mode != 0 && outside(world_on_plane(p, axis_z))) cov = cov_here = 0.0;
+    } else if (clip_mode != 0 && outside(world_on_plane(p, axis_z))) {
+      cov_here = 0.0;
     }
-    float band = clamp(d - (br - 1.0) + 0.5, 0.0, 1.0) * clamp((br - 1.5) * 0.5, 0.0, 1.0);
-    c = mix(c, c * 0.55, band);
-    if (clip_mode != 0 && outside(world_on_plane(p, axis_z))) cov = 0.0;
   }
   float sh = 0.0;
-  if (shadows != 0 && cov < 1.0) {
-    a = texelFetch(points, base + N).xyz;
-    float sd2 = 1e30, sr = a.z;
-    for (int i = 1; i < N; ++i) {
+  if (shadows != 0 && cov_here < 1.0) {
+    vec3 sa = texelFetch(points, base + N + lo).xyz;
+    float sd2 = 1e30, sr = texelFetch(points, base + N).z;
+    int sseg = lo;
+    for (int i = lo + 1; i <= hi + 1; ++i) {
       vec2 b = texelFetch(points, base + N + i).xy;
-      vec2 pa = p - a.xy, ba = b - a.xy;
+      vec2 pa = p - sa.xy, ba = b - sa.xy;
       vec2 q = pa - ba * clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
-      sd2 = min(sd2, dot(q, q));
-      a.xy = b;
+      float d2 = dot(q, q);
+      if (d2 < sd2) { sd2 = d2; sseg = i - 1; }
+      sa.xy = b;
     }
-    float sb = sqrt(sd2) - sr;
-    float soft = max(0.8 * sr, 1.0);
-    sh = shadow_alpha * (1.0 - smoothstep(-0.5 * soft, soft, sb));
-    if (sh > 0.0 && clip_mode != 0 && outside(world_on_plane(p, 0.0))) sh = 0.0;
+    if (sseg >= s0 && sseg <= s1) {
+      float sb = sqrt(sd2) - sr;
+      float soft = max(0.8 * sr, 1.0);
+      sh = shadow_alpha * (1.0 - smoothstep(-0.5 * soft, soft, sb));
+      if (sh > 0.0 && clip_mode != 0 && outside(world_on_plane(p, 0.0))) sh = 0.0;
+    }
   }
-  float alpha = cov + sh * (1.0 - cov);
+  float alpha = cov + sh * (1.0 - cov_here);
   if (alpha <= 0.0) discard;
   frag = vec4(c * cov, alpha);  // premultiplied; shadow is black
 }
@@ -105,6 +123,39 @@ void main() {
 }  // namespace
 
 Eigen::Vector3f light_direction() { return Eigen::Vector3f(-0.40f, -0.35f, 0.85f).normalized(); }
+
+namespace {
+// Adds the oriented quads of one projected instance: chunks of `per_chunk`
+// segments, each quad aligned with its chunk's end-to-end direction and padded
+// by `pad` px around the chunk's body (and shadow) points.
+void add_chunks(const float* pts, int N, bool shadows, int per_chunk, float pad, const GpuInstance& proto,
+                std::vector<GpuInstance>& out) {
+  for (int s0 = 0; s0 < N - 1; s0 += per_chunk) {
+    const int s1 = std::min(s0 + per_chunk, N - 1) - 1;
+    float ux = pts[4 * (s1 + 1)] - pts[4 * s0], uy = pts[4 * (s1 + 1) + 1] - pts[4 * s0 + 1];
+    const float len = std::hypot(ux, uy);
+    if (len > 1e-3f) { ux /= len; uy /= len; } else { ux = 1; uy = 0; }
+    float a0 = 1e30f, a1 = -1e30f, b0 = 1e30f, b1 = -1e30f;
+    for (int pass = 0; pass < (shadows ? 2 : 1); ++pass)
+      for (int k = s0; k <= s1 + 1; ++k) {
+        const float* q = pts + 4 * (pass * N + k);
+        const float a = q[0] * ux + q[1] * uy, b = -q[0] * uy + q[1] * ux;
+        a0 = std::min(a0, a); a1 = std::max(a1, a);
+        b0 = std::min(b0, b); b1 = std::max(b1, b);
+      }
+    a0 -= pad; a1 += pad; b0 -= pad; b1 += pad;
+    GpuInstance g = proto;
+    g.corner_px[0] = a0 * ux - b0 * uy;
+    g.corner_px[1] = a0 * uy + b0 * ux;
+    g.edges_px[0] = (a1 - a0) * ux;
+    g.edges_px[1] = (a1 - a0) * uy;
+    g.edges_px[2] = -(b1 - b0) * uy;
+    g.edges_px[3] = (b1 - b0) * ux;
+    g.segments = s0 | (s1 << 8);
+    out.push_back(g);
+  }
+}
+}  // namespace
 
 void project_cells(const std::vector<float>& pos, const std::vector<Instance>& instances, const CapsuleParams& p,
                    std::vector<float>& points, std::vector<GpuInstance>& out) {
@@ -117,10 +168,11 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
   out.clear();
   out.reserve(instances.size());
   const Eigen::Matrix4f& VP = cam.view_proj;
+  const float vx0 = p.viewport[0], vy0 = p.viewport[1], vx1 = vx0 + p.viewport[2], vy1 = vy0 + p.viewport[3];
+  size_t slots = 0;
   for (const Instance& in : instances) {
-    const size_t slot = out.size();
-    float* dst = &points[slot * 2 * static_cast<size_t>(N) * 4];
-    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f, rmax = 0;
+    float* dst = &points[slots * 2 * static_cast<size_t>(N) * 4];
+    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f, rmax = 0, seg_px = 0;
     bool behind = false;
     for (int k = 0; k < (p.shadows ? 2 * N : N); ++k) {
       const int i = k % N;
@@ -136,20 +188,27 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
       dst[4 * k + 1] = sy;
       dst[4 * k + 2] = r;
       dst[4 * k + 3] = 0;
+      if (k > 0 && k < N) seg_px += std::hypot(sx - dst[4 * k - 4], sy - dst[4 * k - 3]);
       x0 = std::min(x0, sx); x1 = std::max(x1, sx);
       y0 = std::min(y0, sy); y1 = std::max(y1, sy);
       rmax = std::max(rmax, r);
     }
     if (behind) continue;
-    const float pad = std::max(rmax, 0.5f) * (p.shadows ? 2.0f : 1.0f) + 1.5f;
-    GpuInstance g;
-    g.bbox_px[0] = x0 - pad; g.bbox_px[1] = y0 - pad; g.bbox_px[2] = x1 + pad; g.bbox_px[3] = y1 + pad;
-    g.index = static_cast<int32_t>(slot);
+    // Coverage reaches 0.5 px beyond the radius (at least 0.5 px); shadows are softer.
+    const float pad = std::max(rmax, 0.5f) * (p.shadows ? 2.0f : 1.0f) + 1.0f;
+    if (x1 + pad < vx0 || x0 - pad > vx1 || y1 + pad < vy0 || y0 - pad > vy1) continue;  // off screen
+    // Chunks of 3 segments when segments are long against the pad (less area, a shorter
+    // loop per pixel); one quad per cell when the cell is only a few pixels long.
+    seg_px /= static_cast<float>(std::max(N - 1, 1));
+    const int per_chunk = seg_px > 1.5f * pad ? 3 : N - 1;
+    GpuInstance g{};
+    g.index = static_cast<int32_t>(slots);
     g.cell = in.cell;
     g.lead = in.lead;
-    out.push_back(g);
+    add_chunks(dst, N, p.shadows, per_chunk, pad, g, out);
+    ++slots;
   }
-  points.resize(out.size() * 2 * static_cast<size_t>(N) * 4);
+  points.resize(slots * 2 * static_cast<size_t>(N) * 4);
 }
 
 void CapsulePass::create() {

@@ -13,10 +13,12 @@ void CellBuffers::create() {
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
   const auto stride = static_cast<GLsizei>(sizeof(GpuInstance));
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuInstance, bbox_px)));
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuInstance, corner_px)));
   glEnableVertexAttribArray(1);
-  glVertexAttribIPointer(1, 4, GL_INT, stride, reinterpret_cast<void*>(offsetof(GpuInstance, index)));
-  for (GLuint a = 0; a < 2; ++a) glVertexAttribDivisor(a, 1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuInstance, edges_px)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribIPointer(2, 4, GL_INT, stride, reinterpret_cast<void*>(offsetof(GpuInstance, index)));
+  for (GLuint a = 0; a < 3; ++a) glVertexAttribDivisor(a, 1);
   glBindVertexArray(0);
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // GPU-side copy of one frame's cells, already projected to window pixels:
 // per drawn instance 2N texels (axis points x, y, radius px; then the drop
-// shadow points), per-segment colours, and one quad per instance.
+// shadow points), per-segment colours, and one oriented quad per chunk of
+// consecutive segments of each instance.
 #include <cstdint>
 #include <vector>
 
@@ -16,12 +17,13 @@ struct Instance {       // one drawn copy of a cell (the cell or a periodic imag
   int32_t lead;         // 1: particle 0 leads, 0: particle N-1 leads
 };
 
-struct GpuInstance {    // what the capsule pass draws
-  float bbox_px[4];     // window-pixel quad x0, y0, x1, y1 (GL, y up)
+struct GpuInstance {    // what the capsule pass draws: one oriented quad per chunk of segments
+  float corner_px[2];   // window-pixel quad corner (GL, y up)
+  float edges_px[4];    // the quad's two edge vectors: corner + a e1 + b e2, a, b in [0, 1]
   int32_t index;        // instance index into the point buffer (2N texels each)
   int32_t cell;         // cell index into the colour buffer (N-1 texels each)
   int32_t lead;
-  int32_t pad = 0;
+  int32_t segments;     // first | last << 8: the chunk's segments (inclusive)
 };
 
 class CellBuffers {

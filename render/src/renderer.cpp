@@ -61,10 +61,10 @@ struct Renderer::Impl {
     GLint max_samples = 1;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples = std::clamp(opt.samples, 1, std::min(4, static_cast<int>(max_samples)));
-    {
+    if (samples > 1) {  // single-sampled frames go straight to the OSMesa buffer: no blit
       glGenRenderbuffers(1, &colour_rb);
       glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, o.width, o.height);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, o.width, o.height);
       glGenFramebuffers(1, &fbo);
       glBindFramebuffer(GL_FRAMEBUFFER, fbo);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
