@@ -85,6 +85,41 @@ TEST_CASE("render: cell pixels where the cells are, background elsewhere, period
   CHECK(near(at(r, img, 1.0, 20.8), 245, 246, 247, 2));
 }
 
+TEST_CASE("render: perspective view draws a cell crossing the periodic edge on both sides") {
+  Renderer r(small(Colouring::Plain, View::Perspective));
+  const cv::Mat img = r.draw(testing::three_cells()).clone();
+  // Pixel at a point of the axis (height W/2 = 0.25 um); the plain colour is bluish
+  // (BGR 170, 150, 120) under any shading, the substrate is grey.
+  auto pix = [&](double x_um, double y_um) {
+    cv::Point2d p = r.world_to_pixel(x_um * um, y_um * um, 0.25 * um);
+    return img.at<cv::Vec3b>(static_cast<int>(std::floor(p.y)), static_cast<int>(std::floor(p.x)));
+  };
+  auto bluish = [](cv::Vec3b v) { return v[0] > v[2] + 25; };
+  CHECK(bluish(pix(8.5, 6.0)));   // cell 0
+  CHECK(bluish(pix(29.0, 10.0)));  // cell 2 at the right edge ...
+  CHECK(bluish(pix(1.0, 10.0)));   // ... and its periodic image on the left edge
+  CHECK_FALSE(bluish(pix(3.5, 10.0)));
+  CHECK_FALSE(bluish(pix(20.0, 3.0)));
+}
+
+TEST_CASE("render: a title too long for the frame is shrunk and cut, never drawn past the edge") {
+  RenderOptions o = small();
+  o.furniture = true;
+  o.title = std::string("Movie 9.9  a very long title that cannot fit in a 320 px wide frame at any size, ") +
+            "so it must end in an ellipsis";
+  Renderer r(o);
+  const cv::Mat img = r.draw(testing::three_cells()).clone();
+  const int band = static_cast<int>(std::lround(1.9 * std::max(10.0, std::round(0.028 * o.height))));
+  auto ink = [&](int c0, int c1) {  // dark pixels in the title band, columns [c0, c1)
+    int n = 0;
+    for (int y = 0; y < band; ++y)
+      for (int x = c0; x < c1; ++x) n += sum(img.at<cv::Vec3b>(y, x)) < 300;
+    return n;
+  };
+  CHECK(ink(80, 280) > 50);          // the title is there
+  CHECK(ink(img.cols - 4, img.cols) == 0);  // and stops before the right edge
+}
+
 TEST_CASE("render: the leading pole is darker than the cell body") {
   Renderer r(small());
   const cv::Mat img = r.draw(testing::three_cells()).clone();

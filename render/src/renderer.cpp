@@ -112,9 +112,22 @@ struct Renderer::Impl {
     std::snprintf(buf, sizeof buf, "%s%ld:%02ld h", minutes < 0 ? "-" : "", std::labs(minutes) / 60,
                   std::labs(minutes) % 60);
     text.put(out, buf, {L.plot.x, baseline_top}, L.font, st.ink);
-    if (!opt.title.empty()) {
-      int w = text.size(opt.title, L.font).width;
-      text.put(out, opt.title, {std::max(L.plot.x + 6 * L.font, (opt.width - w) / 2), baseline_top}, L.font, st.ink);
+    if (!opt.title.empty()) {  // right of the time stamp; a long title shrinks, then is cut with an ellipsis
+      const int x0 = L.plot.x + 6 * L.font, room = opt.width - x0 - L.font / 2;
+      std::string title = opt.title;
+      int font = L.font, w = text.size(title, font).width;
+      if (w > room) {
+        font = std::max(L.font * 2 / 3, L.font * room / std::max(w, 1));
+        w = text.size(title, font).width;
+      }
+      std::string shown = title;
+      while (w > room && !title.empty()) {
+        while (!title.empty() && (static_cast<unsigned char>(title.back()) & 0xC0) == 0x80) title.pop_back();
+        if (!title.empty()) title.pop_back();  // the lead byte of the last UTF-8 code point
+        shown = title + "…";
+        w = text.size(shown, font).width;
+      }
+      text.put(out, shown, {std::max(x0, (opt.width - w) / 2), baseline_top}, font, st.ink);
     }
     if (cam.um_per_px > 0)
       draw_scale_bar(out, {L.plot.x, opt.height - L.bottom / 3}, cam.um_per_px, L.plot.width / 5, text, st);
