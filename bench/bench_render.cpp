@@ -1,6 +1,7 @@
 // Renderer throughput: ms/frame (median) for 500, 1000, 10000 random cells
 // (N=10) at 1280x720, top and perspective, MSAA 1 vs 4; plus H.264 encode.
-// Build: cmake --build <build> --target bench_render; run: ./bench/bench_render [reps [cells [view]]]
+// Build: cmake --build <build> --target bench_render; run: ./bench/bench_render [reps [cells [view [draw]]]]
+// (`draw`: no movie/encode part, e.g. valgrind --tool=callgrind ./bench/bench_render 3 10000 top draw)
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 15;
   const int only_cells = argc > 2 ? std::atoi(argv[2]) : -1;  // for perf/callgrind: one scene size
   const std::string only_view = argc > 3 ? argv[3] : "";
+  const bool draw_only = argc > 4 && std::string(argv[4]) == "draw";  // e.g. under callgrind
   std::printf("wall = median wall ms/frame; cpu = median process CPU ms/frame (2 llvmpipe threads)\n");
   std::printf("%-12s %6s %7s %9s %9s %8s\n", "view", "cells", "samples", "wall", "fps", "cpu");
   for (View view : {View::Top, View::Perspective})
@@ -58,6 +60,32 @@ int main(int argc, char** argv) {
                     median(cpu));
         std::fflush(stdout);
       }
+  // A movie as `myxo movie` / `myxo render` make it: draw, then hand the frame to the
+  // VideoWriter, whose worker thread encodes while the next frame is drawn. Frames/s over
+  // the whole run including close(), 10000 cells, top view, 1 sample.
+  if (draw_only) return 0;
+  if (only_cells < 0 || only_cells == 10000) {
+    RenderOptions o;
+    o.colouring = Colouring::Speed;
+    Renderer r(o);
+    myxo::Frame f = testing::random_scene(10000, 10, 42);
+    r.draw(f);
+    const auto path = (std::filesystem::temp_directory_path() / "bench_render_movie.mp4").string();
+    const int frames = std::max(25, 4 * reps);
+    auto t0 = Clock::now();
+    {
+      VideoWriter w(path, 25, cv::Size(o.width, o.height));
+      for (int i = 0; i < frames; ++i) {
+        f.time += 30;
+        w.write(r.draw(f));
+      }
+      w.close();
+    }
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf("movie .mp4 10000 cells top 1280x720, draw + encode overlapped: %.1f frames/s (%d frames in %.2f s)\n",
+                frames / s, frames, s);
+    std::filesystem::remove(path);
+  }
   // Encoding only (frame already rendered).
   RenderOptions o;
   Renderer r(o);

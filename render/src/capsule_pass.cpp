@@ -58,14 +58,14 @@ void main() {
   // One radius per cell (its variation along a cell under perspective is a
   // few percent), so the loop compares squared distances.
   float br = texelFetch(points, base).z;
-  vec2 a = texelFetch(points, base + lo).xy;
+  vec4 a = texelFetch(points, base + lo);  // x, y, radius, 1 / |segment|^2
   float best = 1e30;
   int seg = lo;
   vec2 bq = vec2(0.0);
   for (int i = lo + 1; i <= hi + 1; ++i) {
-    vec2 b = texelFetch(points, base + i).xy;
-    vec2 pa = p - a, ba = b - a;
-    vec2 q = pa - ba * clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
+    vec4 b = texelFetch(points, base + i);
+    vec2 pa = p - a.xy, ba = b.xy - a.xy;
+    vec2 q = pa - ba * clamp(dot(pa, ba) * a.w, 0.0, 1.0);
     float d2 = dot(q, q);
     if (d2 < best) { best = d2; seg = i - 1; bq = q; }
     a = b;
@@ -97,16 +97,16 @@ void main() {
   }
   float sh = 0.0;
   if (shadows != 0 && cov_here < 1.0) {
-    vec3 sa = texelFetch(points, base + N + lo).xyz;
+    vec4 sa = texelFetch(points, base + N + lo);
     float sd2 = 1e30, sr = texelFetch(points, base + N).z;
     int sseg = lo;
     for (int i = lo + 1; i <= hi + 1; ++i) {
-      vec2 b = texelFetch(points, base + N + i).xy;
-      vec2 pa = p - sa.xy, ba = b - sa.xy;
-      vec2 q = pa - ba * clamp(dot(pa, ba) / max(dot(ba, ba), 1e-6), 0.0, 1.0);
+      vec4 b = texelFetch(points, base + N + i);
+      vec2 pa = p - sa.xy, ba = b.xy - sa.xy;
+      vec2 q = pa - ba * clamp(dot(pa, ba) * sa.w, 0.0, 1.0);
       float d2 = dot(q, q);
       if (d2 < sd2) { sd2 = d2; sseg = i - 1; }
-      sa.xy = b;
+      sa = b;
     }
     if (sseg >= s0 && sseg <= s1) {
       float sb = sqrt(sd2) - sr;
@@ -194,6 +194,12 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
       rmax = std::max(rmax, r);
     }
     if (behind) continue;
+    for (int pass = 0; pass < (p.shadows ? 2 : 1); ++pass)  // w: 1 / |segment|^2 (px), for the shader
+      for (int i = 0; i + 1 < N; ++i) {
+        float* q = dst + 4 * (pass * N + i);
+        const float dx = q[4] - q[0], dy = q[5] - q[1];
+        q[3] = 1.0f / std::max(dx * dx + dy * dy, 1e-6f);
+      }
     // Coverage reaches 0.5 px beyond the radius (at least 0.5 px); shadows are softer.
     const float pad = std::max(rmax, 0.5f) * (p.shadows ? 2.0f : 1.0f) + 1.0f;
     if (x1 + pad < vx0 || x0 - pad > vx1 || y1 + pad < vy0 || y0 - pad > vy1) continue;  // off screen

@@ -30,7 +30,7 @@ struct CapsuleParams {
 // Light direction (world, towards the light) and the shadow offset it implies.
 Eigen::Vector3f light_direction();
 
-// Project instances to window pixels: points (2N texels of x, y, r_px, 0 per
+// Project instances to window pixels: points (2N texels of x, y, r_px, 1/|segment|^2 px^-2 per
 // instance) and quads. Instances with a particle behind the camera are dropped.
 void project_cells(const std::vector<float>& positions_um, const std::vector<Instance>& instances,
                    const CapsuleParams& p, std::vector<float>& points, std::vector<GpuInstance>& out);
