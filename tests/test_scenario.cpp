@@ -258,6 +258,9 @@ TEST_CASE("scenario: out-of-range values are errors naming file, key and range")
   CHECK(contains(error_of("[cell]\nspeed = inf\n"), "cell.speed: inf is out of range"));
   CHECK(contains(error_of("[reversal]\nsd = -0.1\n"), "reversal.sd: -0.1 is out of range"));
   CHECK(error_of("[reversal]\nsd = 0\n").empty());
+  CHECK(contains(error_of("[reversal]\nsd_fraction = -0.2\n"), "reversal.sd_fraction: -0.2 is out of range"));
+  CHECK(contains(error_of("[reversal]\nsd = 1\nsd_fraction = 0.2\n"),
+                 "reversal.sd: given together with reversal.sd_fraction"));
   CHECK(contains(error_of("[solver]\natol = 0\n"), "solver.atol: 0 is out of range"));
   CHECK(contains(error_of("[output]\nduration = 0\n"), "output.duration: 0 is out of range"));
   CHECK(contains(error_of("[output]\nduration = 1\nframe_interval = 2\n"),
@@ -322,6 +325,12 @@ TEST_CASE("scenario: overrides change values, are validated and name --set") {
   CHECK(s.output.title == "Hello world");
   apply_override(s, "reversal.enabled=false");
   CHECK_FALSE(s.model.reversal.enabled);
+  // sd as a fraction of the mean (thesis 4.2: 0.2 T_R) follows the mean; --set sd replaces it.
+  apply_override(s, "reversal.sd_fraction=0.2");
+  apply_override(s, "reversal.mean=15");
+  CHECK(s.model.reversal.sd == doctest::Approx(0.2 * 15 * 60));
+  apply_override(s, "reversal.sd=1");
+  CHECK(s.model.reversal.sd == doctest::Approx(60));
   CHECK(s.name == "demo");
   CHECK(contains(s.resolved_toml, "1.2e-23"));
 

@@ -60,7 +60,8 @@ const std::vector<Key>& schema() {
 
       {"reversal.enabled", Type::Bool, "true, false"},
       {"reversal.mean", Type::Float, "> 0 min"},
-      {"reversal.sd", Type::Float, ">= 0 min"},
+      {"reversal.sd", Type::Float, ">= 0 min (at most one of reversal.sd, reversal.sd_fraction)"},
+      {"reversal.sd_fraction", Type::Float, ">= 0 (sd = sd_fraction * mean; at most one of reversal.sd, reversal.sd_fraction)"},
 
       {"domain.kind", Type::Enum, "periodic, open", {"periodic", "open"}},
       {"domain.side", Type::Float,
@@ -474,7 +475,15 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
   ReversalParams& r = s.model.reversal;
   r.enabled = rd.boolean("reversal.enabled", r.enabled);
   r.mean = rd.num("reversal.mean", to_min(r.mean)) * minute;
-  r.sd = rd.num("reversal.sd", to_min(r.sd)) * minute;
+  if (rd.has("reversal.sd") && rd.has("reversal.sd_fraction"))
+    fail(origin, "reversal.sd", "given together with reversal.sd_fraction", allowed("reversal.sd"));
+  if (rd.has("reversal.sd_fraction")) {  // thesis 4.2: "The standard deviation of T_R was chosen to be 0.2T_R"
+    const double f = rd.num("reversal.sd_fraction", 0);
+    if (!(std::isfinite(f) && f >= 0)) check_range(false, origin, "reversal.sd_fraction", f);
+    r.sd = f * r.mean;
+  } else {
+    r.sd = rd.num("reversal.sd", to_min(r.sd)) * minute;
+  }
 
   s.init.kind = init_kind(rd.choice("init.kind", "random"));
   s.init.cells = static_cast<int>(rd.integer("init.cells", s.init.cells, 1, 1000000));
@@ -629,7 +638,7 @@ void set_in_table(toml::table& t, const std::string& assignment) {
   });
   // Mutually exclusive pairs: the override replaces the other key.
   static const std::pair<const char*, const char*> pairs[] = {
-      {"bending", "k_angular"}, {"side", "density"}};
+      {"bending", "k_angular"}, {"side", "density"}, {"sd", "sd_fraction"}};
   for (auto [a, b] : pairs) {
     if (leaf == a) target->erase(b);
     if (leaf == b) target->erase(a);
