@@ -120,6 +120,26 @@ TEST_CASE("render: a title too long for the frame is shrunk and cut, never drawn
   CHECK(ink(img.cols - 4, img.cols) == 0);  // and stops before the right edge
 }
 
+TEST_CASE("render: cells a few pixels long (drawn as one quad, coarse polyline) are where they are") {
+  RenderOptions o = small();
+  o.width = 96;  // 3.2 px/um: a cell is 14 px long and 1.6 px wide, segments 1.6 px
+  o.height = 64;
+  Renderer r(o);
+  const cv::Mat img = r.draw(testing::three_cells()).clone();
+  auto dark = [](cv::Vec3b v) { return sum(v) < 3 * 200; };
+  CHECK(dark(at(r, img, 8.5, 6.0)));     // straight cell 0: one coarse segment
+  CHECK(dark(at(r, img, 6.5, 6.0)));
+  CHECK(dark(at(r, img, 10.0, 6.0)));
+  CHECK(is_white(at(r, img, 8.5, 7.5)));
+  CHECK(is_white(at(r, img, 12.5, 6.0)));
+  for (double a : {-0.5, 0.0, 0.5}) {      // the arc of cell 1 is followed, not its chord
+    CHECK(dark(at(r, img, 15 + 3.5 * std::sin(a), 12 + 3.5 * std::cos(a))));
+  }
+  CHECK(is_white(at(r, img, 15.0, 12.0 + 3.5 * std::cos(0.6) - 0.9)));  // inside the bow: empty
+  CHECK(dark(at(r, img, 29.0, 10.0)));
+  CHECK(dark(at(r, img, 1.0, 10.0)));    // periodic image
+}
+
 TEST_CASE("render: the leading pole is darker than the cell body") {
   Renderer r(small());
   const cv::Mat img = r.draw(testing::three_cells()).clone();

@@ -53,8 +53,8 @@ bool outside(vec2 w) {
 void main() {
   vec2 p = gl_FragCoord.xy;
   int base = v_id.x * 2 * N;
-  int s0 = v_id.w & 255, s1 = v_id.w >> 8;
-  int lo = max(s0 - 1, 0), hi = min(s1 + 1, N - 2);
+  int s0 = v_id.w & 255, s1 = (v_id.w >> 8) & 255, st = max(v_id.w >> 16, 1);
+  int lo = max(s0 - 1, 0), hi = min(s1 + 1, N - 2);  // st > 1 only for a whole cell: lo = 0, hi = N - 2
   // One radius per cell (its variation along a cell under perspective is a
   // few percent), so the loop compares squared distances.
   float br = texelFetch(points, base).z;
@@ -62,14 +62,15 @@ void main() {
   float best = 1e30;
   int seg = lo;
   vec2 bq = vec2(0.0);
-  for (int i = lo + 1; i <= hi + 1; ++i) {
+  for (int i = lo + st; i <= hi + 1; i += st) {
     vec4 b = texelFetch(points, base + i);
     vec2 pa = p - a.xy, ba = b.xy - a.xy;
     vec2 q = pa - ba * clamp(dot(pa, ba) * a.w, 0.0, 1.0);
     float d2 = dot(q, q);
-    if (d2 < best) { best = d2; seg = i - 1; bq = q; }
+    if (d2 < best) { best = d2; seg = i - st; bq = q; }
     a = b;
   }
+  seg += st / 2;  // a coarse segment takes the colour of the middle fine one
   bool owned = seg >= s0 && seg <= s1;
   float cov = 0.0, cov_here = 0.0;  // drawn by this chunk; of the cell at this pixel
   vec3 c = vec3(0.0);
@@ -100,12 +101,12 @@ void main() {
     vec4 sa = texelFetch(points, base + N + lo);
     float sd2 = 1e30, sr = texelFetch(points, base + N).z;
     int sseg = lo;
-    for (int i = lo + 1; i <= hi + 1; ++i) {
+    for (int i = lo + st; i <= hi + 1; i += st) {
       vec4 b = texelFetch(points, base + N + i);
       vec2 pa = p - sa.xy, ba = b.xy - sa.xy;
       vec2 q = pa - ba * clamp(dot(pa, ba) * sa.w, 0.0, 1.0);
       float d2 = dot(q, q);
-      if (d2 < sd2) { sd2 = d2; sseg = i - 1; }
+      if (d2 < sd2) { sd2 = d2; sseg = i - st; }
       sa = b;
     }
     if (sseg >= s0 && sseg <= s1) {
@@ -155,6 +156,27 @@ void add_chunks(const float* pts, int N, bool shadows, int per_chunk, float pad,
     out.push_back(g);
   }
 }
+// The largest divisor s of N - 1 such that the polyline through particles 0, s, 2s, ...
+// passes within `tol` px of every skipped particle (body and shadow); 1 if none.
+int coarsest_stride(const float* pts, int N, bool shadows, float tol) {
+  for (int s = N - 1; s > 1; --s) {
+    if ((N - 1) % s != 0) continue;
+    bool ok = true;
+    for (int pass = 0; pass < (shadows ? 2 : 1) && ok; ++pass)
+      for (int k = 0; k + s < N && ok; k += s) {
+        const float* a = pts + 4 * (pass * N + k);
+        const float* b = a + 4 * s;
+        const float ux = b[0] - a[0], uy = b[1] - a[1], l2 = std::max(ux * ux + uy * uy, 1e-12f);
+        for (int j = 1; j < s && ok; ++j) {
+          const float* q = a + 4 * j;
+          const float t = std::clamp(((q[0] - a[0]) * ux + (q[1] - a[1]) * uy) / l2, 0.0f, 1.0f);
+          ok = std::hypot(q[0] - a[0] - t * ux, q[1] - a[1] - t * uy) < tol;
+        }
+      }
+    if (ok) return s;
+  }
+  return 1;
+}
 }  // namespace
 
 void project_cells(const std::vector<float>& pos, const std::vector<Instance>& instances, const CapsuleParams& p,
@@ -194,24 +216,27 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
       rmax = std::max(rmax, r);
     }
     if (behind) continue;
-    for (int pass = 0; pass < (p.shadows ? 2 : 1); ++pass)  // w: 1 / |segment|^2 (px), for the shader
-      for (int i = 0; i + 1 < N; ++i) {
-        float* q = dst + 4 * (pass * N + i);
-        const float dx = q[4] - q[0], dy = q[5] - q[1];
-        q[3] = 1.0f / std::max(dx * dx + dy * dy, 1e-6f);
-      }
     // Coverage reaches 0.5 px beyond the radius (at least 0.5 px); shadows are softer.
-    const float pad = std::max(rmax, 0.5f) * (p.shadows ? 2.0f : 1.0f) + 1.0f;
+    const float pad = std::max(rmax, 0.5f) * (p.shadows ? 2.0f : 1.0f) + 0.75f;
     if (x1 + pad < vx0 || x0 - pad > vx1 || y1 + pad < vy0 || y0 - pad > vy1) continue;  // off screen
     // Chunks of 3 segments when segments are long against the pad (less area, a shorter
-    // loop per pixel); one quad per cell when the cell is only a few pixels long.
+    // loop per pixel); one quad per cell when the cell is only a few pixels long, and then
+    // the polyline through every `stride`-th particle if that moves no point by 0.2 px.
     seg_px /= static_cast<float>(std::max(N - 1, 1));
     const int per_chunk = seg_px > 1.5f * pad ? 3 : N - 1;
+    const int stride = per_chunk == N - 1 ? coarsest_stride(dst, N, p.shadows, 0.2f) : 1;
+    for (int pass = 0; pass < (p.shadows ? 2 : 1); ++pass)  // w: 1 / |segment|^2 (px), for the shader
+      for (int i = 0; i + stride < N; i += stride) {
+        float* q = dst + 4 * (pass * N + i);
+        const float dx = q[4 * stride] - q[0], dy = q[4 * stride + 1] - q[1];
+        q[3] = 1.0f / std::max(dx * dx + dy * dy, 1e-6f);
+      }
     GpuInstance g{};
     g.index = static_cast<int32_t>(slots);
     g.cell = in.cell;
     g.lead = in.lead;
     add_chunks(dst, N, p.shadows, per_chunk, pad, g, out);
+    if (stride > 1) out.back().segments |= stride << 16;
     ++slots;
   }
   points.resize(slots * 2 * static_cast<size_t>(N) * 4);

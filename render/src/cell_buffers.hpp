@@ -23,7 +23,8 @@ struct GpuInstance {    // what the capsule pass draws: one oriented quad per ch
   int32_t index;        // instance index into the point buffer (2N texels each)
   int32_t cell;         // cell index into the colour buffer (N-1 texels each)
   int32_t lead;
-  int32_t segments;     // first | last << 8: the chunk's segments (inclusive)
+  int32_t segments;     // first | last << 8 | stride << 16: the chunk's segments (inclusive), and
+                        // for a whole cell drawn coarsely the particle stride of its polyline
 };
 
 class CellBuffers {
