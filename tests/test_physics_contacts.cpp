@@ -8,6 +8,7 @@
 
 #include "myxo/forces.hpp"
 #include "myxo/init.hpp"
+#include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/rng.hpp"
 #include "myxo/segment.hpp"
@@ -18,10 +19,10 @@ namespace {
 
 const CellParams kCell;
 
-Positions contact_forces(const Population& pop, double box) {
+Positions contact_forces(const Population& pop, double box, ParallelContacts rule = ParallelContacts::Thesis) {
   NeighbourGrid grid;
   grid.build(pop, pop.r, kCell.W, box);
-  const SegmentContact sc(kCell.k_c, kCell.W, box);
+  const SegmentContact sc(kCell.k_c, kCell.W, box, false, rule);
   Positions F = Positions::Zero(pop.r.rows(), 2);
   Frames fr;
   const ForceContext ctx{pop, pop.r, fr, &grid};
@@ -291,4 +292,193 @@ TEST_CASE("NeighbourGrid cost is linear: candidate visits for 5000 vs 500 cells 
   MESSAGE("visit ratio 5000/500 cells: periodic " << periodic << ", open " << open);
   CHECK(periodic == doctest::Approx(10).epsilon(0.2));
   CHECK(open == doctest::Approx(10).epsilon(0.2));
+}
+
+// ---- contacts.parallel = "interval" (docs/MODEL.md D20) ----
+
+namespace {
+
+// Segment 1 from the origin along +x (length l0); segment 2 of length l0 centred at (cx, h), at angle
+// `angle` to segment 1 (reversed: pointing the other way).
+Population pair_at(double cx, double h, double angle, bool reversed = false) {
+  const double l0 = kCell.l0();
+  const Eigen::Vector2d c(cx, h), u = (reversed ? -0.5 : 0.5) * l0 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  return two_segments({0, 0}, {l0, 0}, c - u, c + u);
+}
+
+// Largest change of any end force between two evaluations, over the largest end force.
+double max_change(const Positions& a, const Positions& b) {
+  return (a - b).rowwise().norm().maxCoeff() / std::max(a.rowwise().norm().maxCoeff(), b.rowwise().norm().maxCoeff());
+}
+
+// Net torque about the first particle, relative to |F| times the pair's extent.
+double torque(const Population& pop, const Positions& F) {
+  double tz = 0, scale = 0;
+  for (int p = 0; p < pop.particles(); ++p) {
+    const Eigen::Vector2d r = pop.r.row(p) - pop.r.row(0);
+    tz += r.x() * F(p, 1) - r.y() * F(p, 0);
+    scale = std::max(scale, r.norm() * F.row(p).norm());
+  }
+  return scale > 0 ? std::abs(tz) / scale : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("contacts.parallel: turning a segment through parallel by 1e-6 rad moves the thesis force from end to end; "
+          "the interval rule changes no end force by more than 1e-5 k^c W") {
+  const double W = kCell.W, l0 = kCell.l0();
+  // Expected for the interval rule: the force's magnitude moves by k^c dd <= k^c l0 1e-6 and its
+  // direction turns by 1e-6 rad, so changes of ~1e-6 k^c W; the blend weight is ~3e-11 at 1e-6 rad.
+  const double bound = 1e-5 * kCell.k_c * W;  // 3e-3 pN at k^c = 6e-4 N/m
+  // The brief's example: segment 2 over the right part of segment 1 at 0.4 W.
+  const Population plus = pair_at(0.8 * l0, 0.4 * W, 0.5e-6), minus = pair_at(0.8 * l0, 0.4 * W, -0.5e-6);
+  const Positions tp = contact_forces(plus, 0.0), tm = contact_forces(minus, 0.0);
+  const Positions ip = contact_forces(plus, 0.0, ParallelContacts::Interval),
+                  im = contact_forces(minus, 0.0, ParallelContacts::Interval);
+  MESSAGE("segment 1 end forces (pN), thesis: (" << tm.row(0).norm() * 1e12 << ", " << tm.row(1).norm() * 1e12
+                                                 << ") -> (" << tp.row(0).norm() * 1e12 << ", "
+                                                 << tp.row(1).norm() * 1e12 << "); interval: ("
+                                                 << im.row(0).norm() * 1e12 << ", " << im.row(1).norm() * 1e12
+                                                 << ") -> (" << ip.row(0).norm() * 1e12 << ", "
+                                                 << ip.row(1).norm() * 1e12 << ")");
+  CHECK(max_change(tp, tm) > 0.3);  // the thesis rule jumps: the test can fail
+  CHECK((ip - im).rowwise().norm().maxCoeff() <= bound);
+  // Parallel: the interval's middle. Segment 2 covers x in [0.3, 1.3] l0, the overlap is [0.3, 1] l0
+  // on segment 1 (middle 0.65) and [0, 0.7] on segment 2 (middle 0.35).
+  const Positions ie = contact_forces(pair_at(0.8 * l0, 0.4 * W, 0.0), 0.0, ParallelContacts::Interval);
+  const double mag = kCell.k_c * 0.6 * W;
+  CHECK(ie(0, 1) == doctest::Approx(-0.35 * mag).epsilon(1e-9));
+  CHECK(ie(1, 1) == doctest::Approx(-0.65 * mag).epsilon(1e-9));
+  CHECK(ie(2, 1) == doctest::Approx(0.65 * mag).epsilon(1e-9));
+  CHECK(ie(3, 1) == doctest::Approx(0.35 * mag).epsilon(1e-9));
+  CHECK(ie.col(0).cwiseAbs().maxCoeff() <= 1e-12 * mag);
+
+  // Many configurations: overlapping, end to end, crossing the segment's line, same and opposite
+  // directions, turned through parallel about several angles.
+  Rng rng(46);
+  double worst_interval = 0, worst_thesis = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double cx = rng.uniform(-0.9, 1.9) * l0, h = rng.uniform(0.05, 0.98) * W;
+    const bool reversed = trial % 2 == 1;
+    const double theta = 0.5e-6;
+    const Population a = pair_at(cx, h, theta, reversed), b = pair_at(cx, h, -theta, reversed);
+    const Positions ta = contact_forces(a, 0.0), tb = contact_forces(b, 0.0);
+    worst_thesis = std::max(worst_thesis, (ta - tb).rowwise().norm().maxCoeff());
+    CAPTURE(cx / l0);
+    CAPTURE(h / W);
+    CAPTURE(reversed);
+    const double ch = (contact_forces(a, 0.0, ParallelContacts::Interval) -
+                       contact_forces(b, 0.0, ParallelContacts::Interval)).rowwise().norm().maxCoeff();
+    CHECK(ch <= bound);
+    worst_interval = std::max(worst_interval, ch);
+  }
+  const double kcW = kCell.k_c * W;
+  MESSAGE("largest end-force change over 1e-6 rad through parallel, in k^c W: thesis " << worst_thesis / kcW
+                                                                                      << ", interval "
+                                                                                      << worst_interval / kcW);
+  CHECK(worst_thesis > 0.3 * kcW);
+}
+
+TEST_CASE("contacts.parallel = interval: continuous over the whole blend, from -20 to 20 degrees") {
+  const double W = kCell.W, l0 = kCell.l0();
+  for (double cx : {0.5 * l0, 0.8 * l0, 1.4 * l0}) {
+    CAPTURE(cx / l0);
+    const double step = 1e-4;  // rad
+    double worst_i = 0, worst_t = 0;
+    Positions prev_i, prev_t;
+    for (double a = -0.35; a <= 0.35; a += step) {
+      const Population pop = pair_at(cx, 0.6 * W, a);
+      const Positions fi = contact_forces(pop, 0.0, ParallelContacts::Interval), ft = contact_forces(pop, 0.0);
+      if (prev_i.rows()) {
+        worst_i = std::max(worst_i, (fi - prev_i).rowwise().norm().maxCoeff());
+        worst_t = std::max(worst_t, (ft - prev_t).rowwise().norm().maxCoeff());
+      }
+      prev_i = fi;
+      prev_t = ft;
+    }
+    // k^c (W - d) with d >= 0.6 W - l0/2 sin(20 deg): at most 0.57 k^c W. The blend weight's slope
+    // is at most 1.5 / (10 degrees) = 8.6 per rad and moves the split by at most the whole force,
+    // so a Lipschitz bound of 10 x that per rad (the thesis rule has no bound: it jumps).
+    const double fmax = 0.57 * kCell.k_c * W;
+    MESSAGE("largest end-force change per 1e-4 rad step: interval " << worst_i / fmax << ", thesis " << worst_t / fmax
+                                                                   << " of k^c 0.57 W");
+    CHECK(worst_i <= 10 * fmax * step);
+    if (cx < l0) CHECK(worst_t > 0.2 * fmax);  // overlapping: the thesis rule jumps at parallel
+  }
+}
+
+TEST_CASE("contacts.parallel = interval: equal and opposite, no net torque, pushes apart; thesis rule from 10 degrees") {
+  const double W = kCell.W, l0 = kCell.l0(), kc = kCell.k_c;
+  Rng rng(47);
+  int tested = 0;
+  while (tested < 400) {
+    const double angle = rng.uniform(-0.25, 0.25);  // within and beyond the 10-degree blend
+    const Population pop = pair_at(rng.uniform(-0.9, 1.9) * l0, rng.uniform(0.02, 0.98) * W, angle, tested % 2 == 1);
+    const ClosestPoints cp = closest_points(pop.r.row(0), pop.r.row(1), pop.r.row(2), pop.r.row(3));
+    const double d = std::sqrt(cp.dist2);
+    if (!(d > 1e-3 * W && d < W)) continue;
+    ++tested;
+    CAPTURE(angle);
+    const Positions F = contact_forces(pop, 0.0, ParallelContacts::Interval);
+    const double f = kc * (W - d);
+    CHECK((F.row(0) + F.row(1)).norm() == doctest::Approx(f).epsilon(1e-12));  // the thesis's magnitude
+    CHECK(F.colwise().sum().norm() <= 4e-16 * f);                                  // equal and opposite
+    CHECK(torque(pop, F) <= 1e-14);  // along the line of the points it acts at: central
+    const Positions moved = pop.r + (1e-3 * W / f) * F;
+    CHECK(std::sqrt(closest_points(moved.row(0), moved.row(1), moved.row(2), moved.row(3)).dist2) > d);
+    if (std::abs(angle) >= kParallelBlendAngle) CHECK((F - contact_forces(pop, 0.0)).cwiseAbs().maxCoeff() == 0.0);
+  }
+  // The brief's check: at 30 degrees the two rules agree bit for bit, whatever the configuration.
+  for (int trial = 0; trial < 200; ++trial) {
+    const double sign = trial % 2 ? 1 : -1;
+    const Population pop = pair_at(rng.uniform(-0.5, 1.5) * l0, rng.uniform(0.0, 0.98) * W, sign * M_PI / 6,
+                                   trial % 4 >= 2);
+    CHECK((contact_forces(pop, 0.0, ParallelContacts::Interval) - contact_forces(pop, 0.0)).cwiseAbs().maxCoeff() ==
+          0.0);
+  }
+}
+
+TEST_CASE("contacts.parallel = interval: swapping the segments' roles swaps the forces (symmetric rule)") {
+  // interval_contact itself, both orders: s <-> t, d -> -d (to rounding).
+  Rng rng(48);
+  const double l0 = kCell.l0(), W = kCell.W;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Population pop = pair_at(rng.uniform(-1, 2) * l0, rng.uniform(0, W), rng.uniform(-0.2, 0.2), trial % 2);
+    const Eigen::Vector2d a1 = pop.r.row(0), b1 = pop.r.row(1), a2 = pop.r.row(2), b2 = pop.r.row(3);
+    const ContactPoints x = interval_contact(a1, b1, a2, b2, closest_points(a1, b1, a2, b2));
+    const ContactPoints y = interval_contact(a2, b2, a1, b1, closest_points(a2, b2, a1, b1));
+    CHECK(x.s == doctest::Approx(y.t).epsilon(1e-9).scale(1.0));
+    CHECK(x.t == doctest::Approx(y.s).epsilon(1e-9).scale(1.0));
+    CHECK((x.d + y.d).norm() <= 1e-9 * W);
+    CHECK(x.s >= 0);
+    CHECK(x.s <= 1);
+    CHECK(x.t >= 0);
+    CHECK(x.t <= 1);
+  }
+}
+
+TEST_CASE("contacts.parallel = interval: a population's contact forces sum to zero; thesis default unchanged") {
+  Rng rng(49);
+  const double side = 30e-6;
+  Population pop = scattered(200, side, rng);
+  wrap_cells_into_box(pop, side);
+  const Positions F = contact_forces(pop, side, ParallelContacts::Interval);
+  const Positions T = contact_forces(pop, side);
+  const double scale = F.cwiseAbs().maxCoeff();
+  REQUIRE(scale > 0);
+  CHECK(F.colwise().sum().norm() <= 1e-13 * scale);
+  CHECK((F - T).cwiseAbs().maxCoeff() > 0);  // some contacts are within 10 degrees of parallel
+  // The Model builds the term with the rule from ModelParams.
+  ModelParams m;
+  m.domain.side = side;
+  m.parallel_contacts = ParallelContacts::Interval;
+  Model model(m);
+  Positions Fm;
+  model.forces(pop, pop.r, Fm);
+  ModelParams mt = m;
+  mt.parallel_contacts = ParallelContacts::Thesis;
+  Model thesis(mt);
+  Positions Ft;
+  thesis.forces(pop, pop.r, Ft);
+  CHECK((Fm - Ft).cwiseAbs().maxCoeff() == doctest::Approx((F - T).cwiseAbs().maxCoeff()).epsilon(1e-9));
 }

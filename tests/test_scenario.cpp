@@ -406,3 +406,26 @@ TEST_CASE("scenario: docs/SCENARIOS.md documents every key") {
     CHECK(contains(doc, "`" + k + "`"));
   }
 }
+
+TEST_CASE("scenario: contacts.parallel selects the contact rule for nearly parallel segments (MODEL.md D20)") {
+  CHECK(parse_scenario("", "x.toml").model.parallel_contacts == ParallelContacts::Thesis);  // default: thesis 2.2
+  CHECK(parse_scenario("[contacts]\nparallel = \"thesis\"\n", "x.toml").model.parallel_contacts ==
+        ParallelContacts::Thesis);
+  Scenario s = parse_scenario("[contacts]\nparallel = \"interval\"\n", "x.toml");
+  CHECK(s.model.parallel_contacts == ParallelContacts::Interval);
+  // The errors quoted in docs/SCENARIOS.md.
+  CHECK(error_of("[contacts]\nparallel = \"middle\"\n", "x.toml") ==
+        "x.toml: contacts.parallel: \"middle\" is not a known value; allowed: thesis, interval");
+  CHECK(error_of("[contacts]\nparallel = true\n", "x.toml") ==
+        "x.toml: contacts.parallel: expected a string, got boolean true; allowed: thesis, interval");
+  CHECK(error_of("[contacts]\nparalel = \"interval\"\n", "x.toml") ==
+        "x.toml: contacts.paralel: unknown key (did you mean contacts.parallel?); allowed: enabled, "
+        "bending_limiter, parallel");
+  CHECK(override_error(s, "contacts.parallel=middle") ==
+        "--set: contacts.parallel: \"middle\" is not a known value; allowed: thesis, interval");
+  apply_override(s, "contacts.parallel=thesis");
+  CHECK(s.model.parallel_contacts == ParallelContacts::Thesis);
+  // The resolved table keeps the choice.
+  Scenario r = parse_scenario("[contacts]\nparallel = \"interval\"\n", "x.toml");
+  CHECK(parse_scenario(r.resolved_toml, "x.toml").model.parallel_contacts == ParallelContacts::Interval);
+}

@@ -30,7 +30,7 @@ void SegmentContact::for_each_contact(const ForceContext& ctx, int c, Fn&& fn) c
       const ClosestPoints cp = closest_points(a1, b1, a2, b2);
       if (cp.dist2 >= W2) return;
       if (chapter3_ && !chapter3_keeps(ctx, p1, (s_first ? i : j), p2, (s_first ? j : i), shift, cp.s, cp.t)) return;
-      fn(s, ps, s_first, cp, a1, b1);
+      fn(s, ps, s_first, cp, a1, b1, a2, b2);
     });
   }
 }
@@ -82,14 +82,25 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
   return true;
 }
 
-void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+template <bool kInterval>
+void SegmentContact::add_forces(const ForceContext& ctx, int first, int last, Positions& F) const {
   for (int c = first; c < last; ++c) {
     for_each_contact(ctx, c, [&](int, int ps, bool s_first, const ClosestPoints& cp, const Eigen::Vector2d& a1,
-                                 const Eigen::Vector2d& b1) {
-      const double d = std::sqrt(cp.dist2);
+                                 const Eigen::Vector2d& b1, [[maybe_unused]] const Eigen::Vector2d& a2,
+                                 [[maybe_unused]] const Eigen::Vector2d& b2) {
+      const double d = std::sqrt(cp.dist2);  // the force's magnitude is k^c (W - d) in both rules
+      double s = cp.s, t = cp.t, dl = d;
+      Eigen::Vector2d line = cp.d;  // the line the force acts along, from segment 2 to segment 1
+      if constexpr (kInterval) {
+        const ContactPoints at = interval_contact(a1, b1, a2, b2, cp);
+        s = at.s;
+        t = at.t;
+        line = at.d;
+        dl = at.d.norm();
+      }
       Eigen::Vector2d dir;
-      if (d > 1e-6 * W_) {
-        dir = cp.d / d;
+      if (dl > 1e-6 * W_) {
+        dir = line / dl;
       } else {  // coincident: push along the normal of the first segment
         const Eigen::Vector2d u = b1 - a1;
         const double lu = u.norm();
@@ -97,20 +108,27 @@ void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions
       }
       const Eigen::Vector2d f = (k_ * (W_ - d)) * dir;  // on segment 1, away from segment 2
       if (s_first) {
-        F.row(ps) += (1 - cp.s) * f;
-        F.row(ps + 1) += cp.s * f;
+        F.row(ps) += (1 - s) * f;
+        F.row(ps + 1) += s * f;
       } else {
-        F.row(ps) -= (1 - cp.t) * f;
-        F.row(ps + 1) -= cp.t * f;
+        F.row(ps) -= (1 - t) * f;
+        F.row(ps + 1) -= t * f;
       }
     });
   }
 }
 
+void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  if (interval_)
+    add_forces<true>(ctx, first, last, F);
+  else
+    add_forces<false>(ctx, first, last, F);
+}
+
 void SegmentContact::segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const {
   for (int c = first; c < last; ++c) {
     for_each_contact(ctx, c, [&](int s, int, bool, const ClosestPoints& cp, const Eigen::Vector2d&,
-                                 const Eigen::Vector2d&) {
+                                 const Eigen::Vector2d&, const Eigen::Vector2d&, const Eigen::Vector2d&) {
       const double overlap = W_ - std::sqrt(cp.dist2);
       out[s] += 0.25 * k_ * overlap * overlap;  // half of (1/2) k^c (W - d)^2
     });

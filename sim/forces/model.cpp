@@ -18,7 +18,7 @@ Model::Model(const ModelParams& params)
     terms_.push_back(std::make_unique<RearEngine>(c.F_e));
   if (contacts_) {
     const double box = p_.domain.periodic ? p_.domain.side : 0.0;
-    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box, ch3);
+    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box, ch3, p_.parallel_contacts);
     contact_ = contact.get();
     terms_.push_back(std::move(contact));
     if (p_.bending_limiter && !ch3 && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));

@@ -70,6 +70,7 @@ const std::vector<Key>& schema() {
 
       {"contacts.enabled", Type::Bool, "true, false"},
       {"contacts.bending_limiter", Type::Bool, "true, false"},
+      {"contacts.parallel", Type::Enum, "thesis, interval", {"thesis", "interval"}},
 
       {"model.rules", Type::Enum, "chapter2, chapter3", {"chapter2", "chapter3"}},
 
@@ -516,6 +517,8 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
 
   s.model.contacts = rd.boolean("contacts.enabled", s.model.contacts);
   s.model.bending_limiter = rd.boolean("contacts.bending_limiter", s.model.bending_limiter);
+  s.model.parallel_contacts = rd.choice("contacts.parallel", "thesis") == "interval" ? ParallelContacts::Interval
+                                                                                   : ParallelContacts::Thesis;
   s.model.rules = rd.choice("model.rules", "chapter2") == "chapter3" ? Rules::Chapter3 : Rules::Chapter2;
 
   RestrictionParams& rs = s.model.restriction;

@@ -49,6 +49,13 @@ struct SolverParams {
 //             force at shared endpoints and without end-to-end friction (Fig 3.3); no limiter.
 enum class Rules { Chapter2, Chapter3 };
 
+// Where a contact force acts on two nearly parallel segments (docs/MODEL.md D20).
+//   Thesis:   at the closest points (2.2), which jump from one end of the segments' overlap to
+//             the other as a segment turns through parallel: the force is discontinuous there.
+//   Interval: at the middle of the overlap when parallel, blended smoothly into the closest
+//             points up to kParallelBlendAngle (segment.hpp): continuous, the thesis rule beyond.
+enum class ParallelContacts { Thesis, Interval };
+
 // Lateral restriction (thesis 3.2): particles outside the free leading tip get a normal drag
 // ratio * zeta^t, unless the normal force on them exceeds F_c or an angular spring they belong
 // to bends past alpha_c. Re-evaluated between accepted steps.
@@ -67,6 +74,7 @@ struct ModelParams {
   SolverParams solver;
   bool contacts = true;         // segment-segment collisions between and within cells
   bool bending_limiter = true;  // Chapter 2 r_i / r_{i+2} limiter (ignored with Chapter 3 rules)
+  ParallelContacts parallel_contacts = ParallelContacts::Thesis;
   Rules rules = Rules::Chapter2;
   RestrictionParams restriction;
 

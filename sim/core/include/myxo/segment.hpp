@@ -50,6 +50,52 @@ inline ClosestPoints closest_points(const Eigen::Vector2d& p1, const Eigen::Vect
   return out;
 }
 
+// Where the "interval" contact rule applies a contact (docs/MODEL.md D20): parameters s on
+// segment 1 and t on segment 2, and d = Q1(s) - Q2(t), the line the force acts along.
+struct ContactPoints {
+  double s, t;
+  Eigen::Vector2d d;
+};
+
+// Segments whose lines are at least this far from parallel get the closest-point rule unchanged.
+constexpr double kParallelBlendAngle = 10.0 * 3.14159265358979323846 / 180.0;  // rad
+
+// The interval rule. For parallel segments the closest points are not unique: every pair over the
+// overlap of the two segments (along their common direction) is equally close, and the thesis's
+// closest pair jumps from one end of that overlap to the other as a segment turns through
+// parallel. Here the contact sits at the middle of the overlap interval, measured along the
+// bisector of the two directions (so both segments agree on it), and is blended into the closest
+// points with the weight w = smoothstep(sin(theta) / sin(kParallelBlendAngle)) of the angle
+// theta between the lines: w = 0 at parallel, w = 1 (exactly the closest points, cp) from
+// kParallelBlendAngle on. Segments that do not overlap along the bisector get the ends that face
+// each other (the closest pair of parallel segments), so the rule is continuous there too.
+// Symmetric: swapping the segments swaps s and t and negates d.
+inline ContactPoints interval_contact(const Eigen::Vector2d& p1, const Eigen::Vector2d& q1, const Eigen::Vector2d& p2,
+                                      const Eigen::Vector2d& q2, const ClosestPoints& cp) {
+  const Eigen::Vector2d d1 = q1 - p1, d2 = q2 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), b = d1.dot(d2);
+  const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+  const double len = std::sqrt(a * e);
+  static const double sin_blend = std::sin(kParallelBlendAngle);
+  // Far from parallel (or a degenerate segment): the closest points, bit for bit.
+  if (!(len > 0) || std::abs(cross) >= sin_blend * len) return {cp.s, cp.t, cp.d};
+  const double x = std::abs(cross) / (sin_blend * len);
+  const double w = x * x * (3 - 2 * x);
+  // Bisector of the two directions (segment 2 turned to point the same way), unnormalised.
+  const double la = std::sqrt(a), le = std::sqrt(e);
+  const Eigen::Vector2d axis = d1 / la + (b >= 0 ? 1.0 : -1.0) * d2 / le;
+  const double xa1 = axis.dot(p1), xb1 = axis.dot(q1), xa2 = axis.dot(p2), xb2 = axis.dot(q2);
+  // Middle of the overlap [max of the starts, min of the ends]; in the gap if they do not overlap.
+  const double mid = 0.5 * (std::max(xa1, std::min(xa2, xb2)) + std::min(xb1, std::max(xa2, xb2)));
+  const double s_mid = std::clamp((mid - xa1) / (xb1 - xa1), 0.0, 1.0);
+  const double t_mid = std::clamp((mid - xa2) / (xb2 - xa2), 0.0, 1.0);
+  ContactPoints out;
+  out.s = s_mid + w * (cp.s - s_mid);
+  out.t = t_mid + w * (cp.t - t_mid);
+  out.d = (p1 + out.s * d1) - (p2 + out.t * d2);
+  return out;
+}
+
 // Minimum-image shift to add to a point near b so that it is nearest to a,
 // in a periodic square box of side `box` (box <= 0: open plane, no shift).
 inline Eigen::Vector2d periodic_shift(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double box) {

@@ -84,21 +84,28 @@ class SegmentContact final : public ForceTerm {
  public:
   // chapter3: the improved rules of thesis 3.2 (Fig 3.3): no doubled force at a shared
   // endpoint and no end-to-end contact next to a lateral one.
-  SegmentContact(double k_c, double W, double box, bool chapter3 = false)
-      : k_(k_c), W_(W), box_(box), chapter3_(chapter3) {}
+  // parallel: where the force acts on nearly parallel segments (docs/MODEL.md D20): the thesis's
+  // closest points, or the middle of their overlap blended into them (`interval_contact`).
+  SegmentContact(double k_c, double W, double box, bool chapter3 = false,
+                 ParallelContacts parallel = ParallelContacts::Thesis)
+      : k_(k_c), W_(W), box_(box), chapter3_(chapter3), interval_(parallel == ParallelContacts::Interval) {}
   std::string name() const override { return "SegmentContact"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   // Strain energy per segment of cells [first, last) (thesis 5.2): each contact's
   // (1/2) k^c (W - d)^2 split half to each of its two segments. out has cells*(N-1) entries.
   void segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const;
  private:
-  // Calls fn(own segment start row, contact geometry) for every contact of cell c's segments.
+  // Calls fn(own segment id, own segment start row, whether it is segment 1 of the canonical
+  // pair, closest points, a1, b1, a2, b2) for every contact of cell c's segments.
   template <class Fn>
   void for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const;
+  // The force loop, compiled once per rule so that the default path carries no test of the rule.
+  template <bool kInterval>
+  void add_forces(const ForceContext& ctx, int first, int last, Positions& F) const;
   bool chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2, const Eigen::Vector2d& shift,
                       double s, double t) const;
   double k_, W_, box_;
-  bool chapter3_;
+  bool chapter3_, interval_;
 };
 
 // Chapter 2 limiter: pushes r_i and r_{i+2} apart when closer than W.
