@@ -136,6 +136,29 @@ TEST_CASE("rosenbrock never accepts a step with a non-finite error: it stops wit
   CHECK(ros.max_accepted_error() <= 1.0);
 }
 
+TEST_CASE("dopri5 never accepts a step with a non-finite error: it stops with IntegrationError") {
+  struct Singular final : OdeSystem {
+    void rhs(double t, const Positions& y, Positions& f) override {
+      f = -y;
+      if (t > 1.0) f.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  } sys;
+  Dopri5 dp(1e-8, 0.5, 1e-3, 1e-10);
+  Positions y = Positions::Ones(3, 2);
+  double t = 0;
+  CHECK_THROWS_AS(
+      {
+        for (int i = 0; i < 100000; ++i) dp.step(sys, t, y, 10.0 - t);
+      },
+      IntegrationError);
+  CHECK(y.allFinite());
+  CHECK(t <= 1.0);
+  CHECK(dp.stats().accepted > 0);
+  CHECK(dp.max_accepted_error() > 0);
+  CHECK(std::isfinite(dp.max_accepted_error()));
+  CHECK(dp.max_accepted_error() <= 1.0);
+}
+
 TEST_CASE("make_integrator knows dopri5 and rosenbrock") {
   SolverParams s;
   s.integrator = "rosenbrock";

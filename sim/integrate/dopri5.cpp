@@ -86,6 +86,7 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     const double err = ytmp_.cwiseAbs().maxCoeff() / atol_;
     if (std::isfinite(err) && err <= 1.0 && ynew_.allFinite()) {
       ++stats_.accepted;
+      max_accepted_err_ = std::max(max_accepted_err_, err);
       detect_stiffness(st_den > 0 ? h * std::sqrt(st_num / st_den) : 0.0, t + h);
       t += h;
       y.swap(ynew_);
