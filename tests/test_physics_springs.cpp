@@ -99,6 +99,29 @@ TEST_CASE("LinearSpring: stretched pulls together, compressed pushes apart, |F| 
   }
 }
 
+TEST_CASE("LinearSpring of zero length (coincident particles) pushes them apart with k^l l0 (MODEL.md D21)") {
+  const double k = 1e-2, l0 = 0.5e-6;
+  const LinearSpring spring(k, l0);
+  // Particles 1 and 2 coincide in a chain along +x: spring 1 pushes them apart along +x.
+  const Population pop = chain({{0, 0}, {l0, 0}, {l0, 0}, {2 * l0, 0}});
+  const Positions F = term_forces(spring, pop, pop.r);
+  CHECK(F(1, 0) == doctest::Approx(-k * l0));  // particle 1 backwards (springs 0 and 2 are at rest)
+  CHECK(F(2, 0) == doctest::Approx(k * l0));   // particle 2 forwards
+  CHECK(F.col(1).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(F.colwise().sum().norm() == 0.0);
+  // A two-particle rod collapsed to a point: along +x (no other direction exists), still opposite.
+  const Population rod = chain({{1e-6, 2e-6}, {1e-6, 2e-6}});
+  const Positions G = term_forces(spring, rod, rod.r);
+  CHECK(G(0, 0) == doctest::Approx(-k * l0));
+  CHECK(G(1, 0) == doctest::Approx(k * l0));
+  CHECK(G.colwise().sum().norm() == 0.0);
+  // The direction is the one a slightly separated pair gets: no flip once they come apart.
+  Population near = chain({{0, 0}, {l0, 0}, {l0 + 1e-15, 0}, {2 * l0, 0}});
+  const Positions H = term_forces(spring, near, near.r);
+  CHECK(H(2, 0) > 0);
+  CHECK(H(2, 0) == doctest::Approx(k * l0).epsilon(1e-6));
+}
+
 TEST_CASE("AngularSpring: zero net force and torque, |F_i| = k^a alpha / l_i, F = -grad (1/2) k^a alpha^2") {
   const CellParams cell;
   const double l0 = cell.l0(), ka = cell.k_a;
