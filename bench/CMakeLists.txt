@@ -15,3 +15,9 @@ add_dependencies(bench bench_render)
 add_executable(bench_integrators EXCLUDE_FROM_ALL bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE myxo_init myxo_run)
 add_dependencies(bench bench_integrators)
+
+# Cost of the optional-term machinery: the Model with contacts, reversals and restriction off
+# against a hand-written right-hand side of springs + engine + drag.
+add_executable(bench_terms EXCLUDE_FROM_ALL bench_terms.cpp)
+target_link_libraries(bench_terms PRIVATE myxo_init myxo_run)
+add_dependencies(bench bench_terms)
