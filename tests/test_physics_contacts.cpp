@@ -439,6 +439,7 @@ TEST_CASE("contacts.parallel = interval: equal and opposite, no net torque, push
 }
 
 TEST_CASE("contacts.parallel = interval: swapping the segments' roles swaps the forces (symmetric rule)") {
+  CHECK(kSinParallelBlendAngle == doctest::Approx(std::sin(kParallelBlendAngle)).epsilon(1e-15));
   // interval_contact itself, both orders: s <-> t, d -> -d (to rounding).
   Rng rng(48);
   const double l0 = kCell.l0(), W = kCell.W;

@@ -59,6 +59,7 @@ struct ContactPoints {
 
 // Segments whose lines are at least this far from parallel get the closest-point rule unchanged.
 constexpr double kParallelBlendAngle = 10.0 * 3.14159265358979323846 / 180.0;  // rad
+constexpr double kSinParallelBlendAngle = 0.17364817766693034;                 // sin(10 degrees)
 
 // The interval rule. For parallel segments the closest points are not unique: every pair over the
 // overlap of the two segments (along their common direction) is equally close, and the thesis's
@@ -76,7 +77,7 @@ inline ContactPoints interval_contact(const Eigen::Vector2d& p1, const Eigen::Ve
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), b = d1.dot(d2);
   const double cross = d1.x() * d2.y() - d1.y() * d2.x();
   const double len = std::sqrt(a * e);
-  static const double sin_blend = std::sin(kParallelBlendAngle);
+  constexpr double sin_blend = kSinParallelBlendAngle;
   // Far from parallel (or a degenerate segment): the closest points, bit for bit.
   if (!(len > 0) || std::abs(cross) >= sin_blend * len) return {cp.s, cp.t, cp.d};
   const double x = std::abs(cross) / (sin_blend * len);
