@@ -3,17 +3,17 @@
 //   * no non-finite coordinate,
 //   * no linear spring stretched by more than 5% of l0,
 //   * no contact deeper than W/2 (segments of different cells closer than W/2). With the driver's
-//     W/4 bound on any particle's displacement per step, two segments move by at most W/2
-//     relative to each other in a step, so a segment cannot pass through another between two
-//     checks without the check seeing it closer than W/2: this also checks that no cell passes
-//     through another.
+//     W/4 bound on any particle's displacement per step, every point of a segment moves by at most
+//     W/4, two segments by at most W/2 relative to each other; going from W/2 on one side of a
+//     segment to W/2 on its other side takes a relative move of W, so no segment can pass through
+//     another between two checks unseen: this also checks that no cell passes through another.
 // A configuration that starts deeper than W/2 (placed overlapping, coincident) must come out of
 // it within `settle` and stay out. Plus: accepted error estimates are finite (both integrators),
 // and an unstable run stops with a message naming the time, the cell and the force term.
 //
-// FAST: CI runs everything twice (Release and ASan+UBSan) on 2 cores. Simulated times are seconds,
-// not the thesis's minutes: enough for the collisions to happen and the overlaps to come apart
-// (W / v_b = 7.5 s is the time a cell needs to glide its own width).
+// FAST: CI runs everything twice (Release and ASan+UBSan) on 2 cores; the file takes ~2 s in
+// Release. Simulated times are 4-8 s, not the thesis's minutes: enough for the collisions to
+// happen (the cells touch within ~2 s) and for the overlaps to come apart (< 0.1 s).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -62,10 +62,8 @@ Population collision(const CellParams& cell, double angle, double gap) {
   Population pop = cells(2, cell);
   put_cell(pop, 0, cell, {0, 0}, 0.0);
   const double mid = -0.5 * (cell.N - 1) * cell.l0();
-  const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
-  // Leading particle below the axis, `gap` away, heading up-and-along at `angle`.
+  // Leading particle below the middle of cell 0, `gap` away, heading up-and-along at `angle`.
   put_cell(pop, 1, cell, Eigen::Vector2d(mid, 0) - gap * Eigen::Vector2d(0, 1), angle);
-  (void)u;
   return pop;
 }
 
