@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <utility>
 
@@ -482,4 +483,23 @@ TEST_CASE("contacts.parallel = interval: a population's contact forces sum to ze
   Positions Ft;
   thesis.forces(pop, pop.r, Ft);
   CHECK((Fm - Ft).cwiseAbs().maxCoeff() == doctest::Approx((F - T).cwiseAbs().maxCoeff()).epsilon(1e-9));
+}
+
+TEST_CASE("NeighbourGrid with a non-finite position (a run about to stop): no undefined behaviour, the rest found") {
+  // Two touching cells and a third with a NaN particle, open and periodic.
+  for (double box : {0.0, 20e-6}) {
+    CAPTURE(box);
+    Population pop = two_segments({1e-6, 1e-6}, {1e-6 + kCell.l0(), 1e-6}, {1e-6, 1e-6 + 0.5 * kCell.W},
+                                  {1e-6 + kCell.l0(), 1e-6 + 0.5 * kCell.W});
+    Population bad;
+    bad.resize(3, 2);
+    bad.r.topRows(4) = pop.r;
+    bad.r.row(4) = Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 0);
+    bad.r.row(5) = Eigen::Vector2d(2e-6, 2e-6);
+    NeighbourGrid grid;
+    grid.build(bad, bad.r, kCell.W, box);
+    std::set<int> near0;
+    grid.for_each_candidate(0, [&](int q) { near0.insert(q); });
+    CHECK(near0.count(1) == 1);
+  }
 }

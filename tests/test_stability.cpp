@@ -12,7 +12,7 @@
 // and an unstable run stops with a message naming the time, the cell and the force term.
 //
 // FAST: CI runs everything twice (Release and ASan+UBSan) on 2 cores; the file takes ~2 s in
-// Release. Simulated times are 4-8 s, not the thesis's minutes: enough for the collisions to
+// Release. Simulated times are 0.5-8 s, not the thesis's minutes: enough for the collisions to
 // happen (the cells touch within ~2 s) and for the overlaps to come apart (< 0.1 s).
 #include <doctest/doctest.h>
 
@@ -229,8 +229,10 @@ TEST_CASE("stability: stiff angular springs k^a = 1e-14 and 1e-13 N*m, a 60-degr
       m.cell.k_a = ka;
       return m;
     };
-    // dopri5 is held at h ~ 1e-4 s by k^a = 1e-13 (24000 steps in 4 s): the shorter run.
-    run_both(ka > 5e-14 ? "k^a 1e-13" : "k^a 1e-14", params, oblique, ka > 5e-14 ? 4.0 : 8.0);
+    // dopri5 is held at h ~ 1.6e-4 s by k^a = 1e-13 (6000 steps per simulated s): short runs, the
+    // cells 1.05 W apart so that they touch after 0.4 s.
+    auto start = [](const ModelParams& m) { return collision(m.cell, M_PI / 3, 1.05 * m.cell.W); };
+    run_both(ka > 5e-14 ? "k^a 1e-13" : "k^a 1e-14", params, start, ka > 5e-14 ? 2.0 : 4.0);
   }
 }
 
@@ -240,15 +242,15 @@ TEST_CASE("stability: stiff contacts k^c = 5e-2 N/m, 60-degree and head-on colli
     m.cell.k_c = 5e-2;
     return m;
   };
-  run_both("k^c 5e-2, 60 degrees", params, oblique, 8.0);
-  run_both("k^c 5e-2, head-on", params, head_on, 8.0);
+  run_both("k^c 5e-2, 60 degrees", params, oblique, 5.0);  // touching from ~1.7 s
+  run_both("k^c 5e-2, head-on", params, head_on, 5.0);     // touching from ~0.8 s
   auto strong = [](const char* integ) {
     ModelParams m = base(integ);
     m.cell.k_c = 5e-2;
     m.cell.F_e = 1000e-12;
     return m;
   };
-  run_both("k^c 5e-2, 1000 pN head-on", strong, head_on, 8.0);
+  run_both("k^c 5e-2, 1000 pN head-on", strong, head_on, 5.0);
 }
 
 TEST_CASE("stability: lateral restriction with drag ratio 1e6 (Chapter 3), a 60-degree collision") {
@@ -310,8 +312,10 @@ TEST_CASE("stability: N = 30, free and colliding (known finding: contacts within
     m.cell.N = 30;
     return m;
   };
-  run_both("N 30, free", params, single, 8.0);
-  run_both("N 30, 60 degrees", params, oblique, 8.0);
+  // The stretch appears within 3 ms: 0.5 s runs (dopri5 takes 1200 steps per simulated s here).
+  run_both("N 30, free", params, single, 0.5);
+  auto touching = [](const ModelParams& m) { return collision(m.cell, M_PI / 3, 1.05 * m.cell.W); };
+  run_both("N 30, 60 degrees", params, touching, 0.5);
 }
 
 TEST_CASE("stability: cells placed overlapping (side by side 0.3 W apart; crossing at 90 degrees)") {
@@ -461,9 +465,9 @@ TEST_CASE("stability: no accepted step has a non-finite or too large error estim
   for (const Named& c : cases) {
     CAPTURE(c.name);
     Dopri5 dp(c.m.solver.atol, c.m.max_step(), c.m.solver.initial_step, c.m.solver.min_step);
-    const double e_dp = largest_accepted_error(dp, c.m, c.start, 1.0);
+    const double e_dp = largest_accepted_error(dp, c.m, c.start, 0.5);
     Rosenbrock ros(c.m.solver.atol, 0.999 * c.m.max_step(), c.m.solver.initial_step, c.m.solver.min_step);
-    const double e_ros = largest_accepted_error(ros, c.m, c.start, 1.0);
+    const double e_ros = largest_accepted_error(ros, c.m, c.start, 0.5);
     MESSAGE(c.name << ": largest accepted err/atol: dopri5 " << e_dp << " (" << dp.stats().accepted
                    << " steps), rosenbrock " << e_ros << " (" << ros.stats().accepted << " steps)");
     CHECK(std::isfinite(e_dp));

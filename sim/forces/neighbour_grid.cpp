@@ -5,6 +5,16 @@
 
 namespace myxo {
 
+namespace {
+// Bin of coordinate offset v (in bins) clamped to [0, n): a non-finite position (a run about to
+// stop) lands in bin 0 instead of an undefined float-to-int conversion.
+int bin_index(double v, int n) {
+  if (!(v >= 0)) return 0;
+  if (v >= n - 1) return n - 1;
+  return static_cast<int>(v);
+}
+}  // namespace
+
 void NeighbourGrid::build(const Population& pop, const Positions& r, double reach, double box) {
   const int N = pop.N, cells = pop.cells();
   spc_ = N - 1;
@@ -52,15 +62,15 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
     }
     // Cap the bin count at a few per segment: scattered cells must not allocate a huge grid.
     const double cap = 4.0 * nseg + 16;
+    if (!std::isfinite(x1 - x0) || !std::isfinite(y1 - y0)) x0 = x1 = y0 = y1 = 0;  // non-finite: one bin
     while (((x1 - x0) / h_ + 1) * ((y1 - y0) / h_ + 1) > cap) h_ *= 2;
-    nx_ = static_cast<int>((x1 - x0) / h_) + 1;
-    ny_ = static_cast<int>((y1 - y0) / h_) + 1;
+    nx_ = bin_index((x1 - x0) / h_, 1 << 30) + 1;
+    ny_ = bin_index((y1 - y0) / h_, 1 << 30) + 1;
   }
   const int nb = nx_ * ny_;
   start_.assign(nb + 1, 0);
   for (int s = 0; s < nseg; ++s) {
-    int bx = std::min(nx_ - 1, std::max(0, static_cast<int>((mx[s] - x0) / h_)));
-    int by = std::min(ny_ - 1, std::max(0, static_cast<int>((my[s] - y0) / h_)));
+    const int bx = bin_index((mx[s] - x0) / h_, nx_), by = bin_index((my[s] - y0) / h_, ny_);
     bin_x_[s] = bx;
     bin_y_[s] = by;
     bin_of_[s] = by * nx_ + bx;
