@@ -280,7 +280,7 @@ TEST_CASE("stability: engine force 1000 pN (distributed and rear), a free cell a
 
 // FINDING (not a numerical failure): at F^e = 1000 pN and the thesis's k^c = 6e-4 N/m a head-on
 // collision settles 0.26 W apart (depth 0.74 W) with both integrators: a contact holds at most
-// k^c W = 300 pN, a third of the push. With k^c = 5e-2 the same collision keeps 0.99 W (above).
+// k^c W = 300 pN, a third of the push. With k^c = 5e-2 the same collision keeps 0.97 W (above).
 TEST_CASE("stability: 1000 pN head-on with the thesis's k^c (known finding: contact too soft)" *
           doctest::should_fail()) {
   auto params = [](const char* integ) {
@@ -303,7 +303,7 @@ TEST_CASE("stability: N = 2 rods, free and colliding") {
 
 // FINDING: with N = 30, l0 = 0.155 um < W, so segments i and i+2, i+3 of one straight cell are
 // closer than W: the contacts within a cell (and the bending limiter, 2 l0 < W) push a resting
-// cell apart, 28% stretch within 0.003 s with both integrators. The thesis's rules assume
+// cell apart: 26% stretch, above 5% after 2-4 ms, with both integrators. The thesis's rules assume
 // l0 >= W (N <= 10 at L = 10 W).
 TEST_CASE("stability: N = 30, free and colliding (known finding: contacts within a straight cell)" *
           doctest::should_fail()) {
