@@ -331,7 +331,7 @@ TEST_CASE("contacts.parallel: turning a segment through parallel by 1e-6 rad mov
   // Expected for the interval rule: the force's magnitude moves by k^c dd <= k^c l0 1e-6 and its
   // direction turns by 1e-6 rad, so changes of ~1e-6 k^c W; the blend weight is ~3e-11 at 1e-6 rad.
   const double bound = 1e-5 * kCell.k_c * W;  // 3e-3 pN at k^c = 6e-4 N/m
-  // The brief's example: segment 2 over the right part of segment 1 at 0.4 W.
+  // Issue 4's example: segment 2 over the right part of segment 1 at 0.4 W.
   const Population plus = pair_at(0.8 * l0, 0.4 * W, 0.5e-6), minus = pair_at(0.8 * l0, 0.4 * W, -0.5e-6);
   const Positions tp = contact_forces(plus, 0.0), tm = contact_forces(minus, 0.0);
   const Positions ip = contact_forces(plus, 0.0, ParallelContacts::Interval),
@@ -429,7 +429,7 @@ TEST_CASE("contacts.parallel = interval: equal and opposite, no net torque, push
     CHECK(std::sqrt(closest_points(moved.row(0), moved.row(1), moved.row(2), moved.row(3)).dist2) > d);
     if (std::abs(angle) >= kParallelBlendAngle) CHECK((F - contact_forces(pop, 0.0)).cwiseAbs().maxCoeff() == 0.0);
   }
-  // The brief's check: at 30 degrees the two rules agree bit for bit, whatever the configuration.
+  // Issue 4's check: at 30 degrees the two rules agree bit for bit, whatever the configuration.
   for (int trial = 0; trial < 200; ++trial) {
     const double sign = trial % 2 ? 1 : -1;
     const Population pop = pair_at(rng.uniform(-0.5, 1.5) * l0, rng.uniform(0.0, 0.98) * W, sign * M_PI / 6,
