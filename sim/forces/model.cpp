@@ -1,6 +1,7 @@
 #include "myxo/model.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace myxo {
 
@@ -23,6 +24,9 @@ Model::Model(const ModelParams& params)
     terms_.push_back(std::move(contact));
     if (p_.bending_limiter && !ch3 && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));
   }
+  for (const auto& t : terms_)
+    engine_term_.push_back(dynamic_cast<const DistributedEngine*>(t.get()) != nullptr ||
+                           dynamic_cast<const RearEngine*>(t.get()) != nullptr);
 }
 
 std::vector<std::string> Model::term_names() const {
@@ -107,6 +111,70 @@ void Model::forces(const Population& pop, const Positions& r, Positions& F) {
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) accumulate(pop, r, b * kBlock, std::min(cells, (b + 1) * kBlock));
   F = F_;
+}
+
+void Model::engine_forces(const Population& pop, const Positions& r, Positions& F_engine) {
+  prepare(pop, r);
+  const int cells = pop.cells();
+  compute_frames(pop, r, 0, cells, frames_, p_.rules);
+  F_engine = Positions::Zero(r.rows(), 2);
+  const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+  for (size_t k = 0; k < terms_.size(); ++k)
+    if (engine_term_[k]) terms_[k]->add(ctx, 0, cells, F_engine);
+}
+
+EnergyTerms Model::potential_energy(const Population& pop, const Positions& r) {
+  const CellParams& c = p_.cell;
+  const int cells = pop.cells();
+  EnergyTerms e;
+  e.linear = linear_spring_energy(pop, r, c.k_l, c.l0(), 0, cells);
+  if (c.N >= 3 && c.k_a > 0) e.angular = angular_spring_energy(pop, r, c.k_a, 0, cells);
+  if (contact_) {
+    const std::vector<double> seg = segment_energy(pop, r);
+    for (double x : seg) e.contact += x;  // fixed order: the same sum for any thread count
+    if (p_.bending_limiter && p_.rules != Rules::Chapter3 && c.N >= 3)
+      e.limiter = bending_limiter_energy(pop, r, c.k_c, c.W, 0, cells);
+  }
+  return e;
+}
+
+Model::Power Model::power(const Population& pop, const Positions& r) {
+  prepare(pop, r);
+  const auto n = r.rows();
+  if (Fe_.rows() != n) {
+    Fe_.resize(n, 2);
+    Fc_.resize(n, 2);
+    v_.resize(n, 2);
+  }
+  const int cells = pop.cells(), N = pop.N;
+  const int blocks = (cells + kBlock - 1) / kBlock;
+  std::vector<std::array<double, 3>> partial(static_cast<size_t>(blocks));
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    const Eigen::Index r0 = static_cast<Eigen::Index>(first) * N, rows = static_cast<Eigen::Index>(last - first) * N;
+    compute_frames(pop, r, first, last, frames_, p_.rules);
+    Fe_.middleRows(r0, rows).setZero();
+    Fc_.middleRows(r0, rows).setZero();
+    const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+    for (size_t k = 0; k < terms_.size(); ++k) terms_[k]->add(ctx, first, last, engine_term_[k] ? Fe_ : Fc_);
+    F_.middleRows(r0, rows) = Fe_.middleRows(r0, rows) + Fc_.middleRows(r0, rows);
+    drag_.velocity(frames_, F_, first * N, last * N, v_, &pop.restricted);
+    std::array<double, 3> s{0, 0, 0};
+    for (Eigen::Index p = r0; p < r0 + rows; ++p) {
+      s[0] += Fe_.row(p).dot(v_.row(p));
+      s[1] += F_.row(p).dot(v_.row(p));
+      s[2] += Fc_.row(p).dot(v_.row(p));
+    }
+    partial[static_cast<size_t>(b)] = s;
+  }
+  Power out;
+  for (const auto& s : partial) {  // block order: the same sum for any thread count
+    out.engine += s[0];
+    out.dissipated += s[1];
+    out.conservative += s[2];
+  }
+  return out;
 }
 
 }  // namespace myxo

@@ -26,6 +26,7 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
 void Simulation::advance_to(double t_end, const std::function<void(double)>& progress) {
   omp_set_num_threads(threads_);
   const auto start = std::chrono::steady_clock::now();
+  const double hook_before = hook_wall_;
   const double box = params_.domain.periodic ? params_.domain.side : 0.0;
   const double limit = 0.25 * params_.cell.W * (1 + 1e-9);  // rounding margin: a free cell moves exactly W/4 in a maximum step
   // Stop exactly on t_end; a remainder below 1e-9 of a step is not worth a step.
@@ -47,16 +48,22 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
       ++displacement_limited_;
       continue;
     }
+    if (hook_) {
+      const auto h0 = std::chrono::steady_clock::now();
+      hook_(StepView{t0, t_, scratch_, pop_.r, pop_, continues_});
+      hook_wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - h0).count();
+    }
     const int reversed = reversals_.apply(pop_, t_, rng_);
     bool changed = reversed > 0;
     reversal_count_ += reversed;
     if (params_.restriction.enabled) changed |= update_restriction();
     if (changed) integrator_->reset();  // the right-hand side changed: cached derivatives are stale
+    continues_ = !changed;
     wrap_cells_into_box(pop_, box);  // whole-cell shifts: a symmetry of the equations
     if (progress) progress(t_);
   }
   t_ = std::max(t_, t_end);
-  wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - (hook_wall_ - hook_before);
 }
 
 double Simulation::check_step(const Positions& before, double h) {
@@ -125,6 +132,7 @@ RunStats Simulation::stats() const {
   s.rhs_evaluations = integrator_->stats().rhs_evaluations;
   s.reversals = reversal_count_;
   s.wall_seconds = wall_;
+  s.hook_seconds = hook_wall_;
   return s;
 }
 
@@ -156,6 +164,7 @@ ResumeState Simulation::resume_state() const {
 }
 
 void Simulation::restore(const ResumeState& s) {
+  continues_ = false;
   t_ = s.time;
   integrator_->set_next_step(s.next_step);
   integrator_->reset();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "myxo/energy.hpp"
 #include "myxo/forces.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/params.hpp"
@@ -26,6 +27,21 @@ class Model {
   // Contact strain energy per segment (J), cells*(N-1) values; zeros without contacts.
   std::vector<double> segment_energy(const Population& pop, const Positions& r);
 
+  // For the overdamped power balance (myxo/power_balance.hpp). The forces split into the engine
+  // term F^e and the conservative terms F^c = -grad E (springs, angular springs, contacts,
+  // bending limiter).
+  // Engine forces alone at r (N).
+  void engine_forces(const Population& pop, const Positions& r, Positions& F_engine);
+  // Potential energy E of the conservative terms at r, by term (J).
+  EnergyTerms potential_energy(const Population& pop, const Positions& r);
+  // Powers at r with v the velocity at r (W): engine = sum F^e.v, dissipated = sum F.v with
+  // F = F^e + F^c (>= 0: the drag is positive definite), conservative = sum F^c.v = -dE/dt.
+  // Computed from the split forces, so `conservative` carries no cancellation of engine terms.
+  struct Power {
+    double engine = 0, dissipated = 0, conservative = 0;
+  };
+  Power power(const Population& pop, const Positions& r);
+
   // Name of the force term with the largest force on one cell at r (for failure messages).
   std::string dominant_term(const Population& pop, const Positions& r, int cell);
   // Tangents and normals of the last evaluation.
@@ -41,12 +57,14 @@ class Model {
 
   ModelParams p_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
+  std::vector<bool> engine_term_;  // per term: the engine (F^e) rather than a conservative term
   AnisotropicDrag drag_;
   bool contacts_;
   const SegmentContact* contact_ = nullptr;  // owned by terms_
   NeighbourGrid grid_;
   Frames frames_;
   Positions F_;
+  Positions Fe_, Fc_, v_;  // power(): split forces and velocity
   int evaluations_ = 0;
 };
 

@@ -20,7 +20,22 @@ namespace myxo {
 
 struct RunStats {
   long accepted = 0, rejected = 0, rhs_evaluations = 0, reversals = 0;
-  double wall_seconds = 0;  // time spent in advance_to
+  double wall_seconds = 0;  // time spent in advance_to, without the step hook's
+  double hook_seconds = 0;  // wall time spent in the step hook
+};
+
+// What a step hook sees: one accepted step [t0, t1] from r0 to r1 (the W/4 check passed), before
+// the events run (reversals, lateral restriction, periodic wrap). pop holds the engine directions
+// and restriction flags the step was taken with, and pop.r == r1.
+struct StepView {
+  double t0, t1;
+  const Positions& r0;
+  const Positions& r1;
+  const Population& pop;
+  // True when the previous hooked step ended at t0 and nothing changed the right-hand side since
+  // (no reversal, no restriction change, no restore); a periodic wrap of whole cells may have
+  // shifted r0 by box lengths (a symmetry). False on the first step and after an event.
+  bool continues;
 };
 
 // Everything beyond positions and directions needed to continue a run exactly.
@@ -50,6 +65,9 @@ class Simulation final : private OdeSystem {
   std::string integrator_advice() const { return integrator_->advice(); }
   // Steps taken again because a particle moved more than W/4.
   long displacement_limited_steps() const { return displacement_limited_; }
+  // Called after every accepted step (see StepView); its wall time is counted in
+  // RunStats::hook_seconds, not in wall_seconds. An empty function removes it.
+  void set_step_hook(std::function<void(const StepView&)> hook) { hook_ = std::move(hook); }
 
   // A frame of the current state; velocities and strain energies computed only when asked for.
   Frame frame(bool with_velocity, bool with_segment_energy = false);
@@ -75,7 +93,9 @@ class Simulation final : private OdeSystem {
   int threads_;
   double t_ = 0;
   long reversal_count_ = 0;
-  double wall_ = 0;
+  double wall_ = 0, hook_wall_ = 0;
+  std::function<void(const StepView&)> hook_;
+  bool continues_ = false;  // for StepView::continues
   Positions scratch_, forces_;
   long displacement_limited_ = 0;
 };
