@@ -9,10 +9,13 @@
 #include <memory>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "myxo/analyze.hpp"
 #include "myxo/calibration.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/pipeline.hpp"
+#include "myxo/precision.hpp"
 #include "myxo/render.hpp"
 #include "myxo/sweep.hpp"
 #include "myxo/units.hpp"
@@ -28,8 +31,18 @@ struct Interrupted : std::runtime_error {
   Interrupted() : std::runtime_error("interrupted") {}
 };
 
+// A shipped scenario in a subfolder ("precision/collision") by name, else load_scenario's rules.
+std::string scenario_path(const std::string& name) {
+  std::error_code ec;
+  if (!fs::exists(name, ec) && name.find('/') != std::string::npos) {
+    const fs::path p = fs::path(scenarios_dir()) / (name + ".toml");
+    if (fs::exists(p, ec)) return p.string();
+  }
+  return name;
+}
+
 Scenario load(const ScenarioArgs& a) {
-  Scenario s = load_scenario(a.scenario);
+  Scenario s = load_scenario(scenario_path(a.scenario));
   if (!a.sets.empty()) apply_overrides(s, a.sets);
   if (a.threads >= 0) s.threads = a.threads;
   return s;
@@ -243,6 +256,55 @@ int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
     if (interrupted()) throw Interrupted();
   });
   std::printf("wrote %s/table.csv (%zu runs)\n", out_dir.c_str(), rows.size());
+  return 0;
+}
+
+int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::string& out_dir) {
+  const Scenario s = load(a);
+  PrecisionOptions o;
+  o.integrators = p.integrators;
+  o.atols = p.atols;
+  o.reference_integrator = p.reference_integrator;
+  o.reference_atol = p.reference_atol;
+  o.horizon = p.horizon;
+  o.seeds = p.seeds;
+  o.threads = a.threads < 0 ? 1 : a.threads;
+  if (o.threads == 0) o.threads = omp_get_max_threads();
+  validate_precision_options(s, o);
+  if (p.plot && !analysis::gnuplot_available())
+    throw std::invalid_argument("precision: gnuplot not found on PATH (Debian: gnuplot-nox); use --no-plot");
+  fs::create_directories(out_dir);
+  {
+    std::ofstream(fs::path(out_dir) / "scenario.toml") << s.resolved_toml;
+  }
+  install_interrupt_handler();
+  if (!scenario_uses_seed(s) && p.seeds > 1)
+    std::fprintf(stderr, "myxo precision: note: %s does not depend on the seed (no reversals, %s start): one seed\n",
+                 s.name.c_str(), "deterministic");
+  PrecisionReport rep;
+  try {
+    rep = run_precision(s, o, [&](const PrecisionRun& r, int done, int total) {
+      std::fprintf(stderr, "[%d/%d] %s%s atol %.1e seed %llu: %s (%.2f s wall)\n", done, total,
+                   r.reference ? "reference " : "", r.integrator.c_str(), r.atol,
+                   static_cast<unsigned long long>(r.seed), r.failed ? ("FAILED: " + r.error).c_str() : "ok",
+                   r.wall_s);
+      if (interrupted()) throw Interrupted();
+    });
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "myxo precision: interrupted; nothing written\n");
+    return 130;
+  }
+  const std::string csv = (fs::path(out_dir) / "precision.csv").string();
+  write_precision_csv(rep, csv);
+  write_precision_runs_csv(rep, (fs::path(out_dir) / "precision_runs.csv").string());
+  std::printf("%s", precision_table(rep).c_str());
+  std::string png;
+  if (p.plot) {
+    png = (fs::path(out_dir) / "precision.png").string();
+    plot_precision(rep, png);
+  }
+  std::printf("wrote %s, %s/precision_runs.csv%s%s\n", csv.c_str(), out_dir.c_str(), png.empty() ? "" : " and ",
+              png.c_str());
   return 0;
 }
 

@@ -25,6 +25,17 @@ int cmd_calibrate(double k_a, int particles, double length_um, double width_um, 
 int cmd_analyze(const std::string& trajectory, const std::string& out_dir, double skip_min,
                 const std::string& orientation, bool plots);
 int cmd_sweep(const std::string& spec_path, const std::string& out_dir);
+
+struct PrecisionArgs {
+  std::vector<std::string> integrators{"dopri5", "rosenbrock"};
+  std::vector<double> atols{2.5e-9, 2.5e-10, 2.5e-11, 2.5e-12};  // m
+  std::string reference_integrator = "dopri5";
+  double reference_atol = 2.5e-13;  // m
+  double horizon = 10;              // s
+  int seeds = 3;
+  bool plot = true;
+};
+int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::string& out_dir);
 int cmd_list();
 
 }  // namespace myxo::cli

@@ -76,6 +76,41 @@ int main(int argc, char** argv) {
   sweep->add_option("spec", sweep_spec, "sweep spec TOML (docs/SWEEP.md)")->required()->check(CLI::ExistingFile);
   sweep->add_option("--out", sweep_out, "output directory")->capture_default_str();
 
+  myxo::cli::ScenarioArgs prec_args;
+  myxo::cli::PrecisionArgs prec;
+  std::string prec_out = "precision";
+  bool prec_no_plot = false;
+  auto* precision = app.add_subcommand(
+      "precision", "work-precision of the integrators on a scenario: error vs wall time against a tight reference");
+  precision->add_option("scenario", prec_args.scenario, "scenario file or shipped name (e.g. precision/collision)")
+      ->required();
+  precision->add_option("--set", prec_args.sets, "override a scenario value, section.key=value in the file's units (repeatable)");
+  precision->add_option("--out", prec_out, "output directory (precision.csv, precision_runs.csv, precision.png)")
+      ->capture_default_str();
+  precision->add_option("--integrators", prec.integrators, "integrators to compare, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  precision->add_option("--atols", prec.atols, "absolute tolerances (m), comma-separated")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  precision->add_option("--reference-integrator", prec.reference_integrator, "integrator of the reference runs")
+      ->capture_default_str();
+  precision->add_option("--reference-atol", prec.reference_atol, "tolerance of the reference runs (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  precision->add_option("--horizon", prec.horizon, "time of the pointwise position error (s), <= output.duration")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  precision->add_option("--seeds", prec.seeds, "seeds for the ensemble observables (scenario seed, seed+1, ...)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  prec_args.threads = 1;
+  precision->add_option("--threads", prec_args.threads, "OpenMP threads per run (runs are sequential; 0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  precision->add_flag("--no-plot", prec_no_plot, "CSV and table only, no gnuplot PNG");
+
   auto* list = app.add_subcommand("list", "list the shipped scenarios with their descriptions");
 
   try {
@@ -95,6 +130,10 @@ int main(int argc, char** argv) {
     if (*cal) return myxo::cli::cmd_calibrate(ka, particles, length, width, k_linear);
     if (*analyze) return myxo::cli::cmd_analyze(an_in, an_out, an_skip, an_orient, !an_no_plots);
     if (*sweep) return myxo::cli::cmd_sweep(sweep_spec, sweep_out);
+    if (*precision) {
+      prec.plot = !prec_no_plot;
+      return myxo::cli::cmd_precision(prec_args, prec, prec_out);
+    }
     if (*list) return myxo::cli::cmd_list();
   } catch (const myxo::ScenarioError& e) {
     std::fprintf(stderr, "myxo: %s\n", e.what());

@@ -32,5 +32,17 @@ expect 0 "wrote" -- "$myxo" movie demo --set output.duration=0.2 --set init.cell
 expect 0 "wrote" -- "$myxo" run demo --set output.duration=0.2 --set init.cells=8 --out "$dir/run"
 expect 0 "wrote" -- "$myxo" render "$dir/run/trajectory.h5" --colouring cluster --frame 0.2 --out "$dir/still.png"
 [ -s "$dir/tiny.mp4" ] && [ -s "$dir/still.png" ] && [ -s "$dir/run/summary.json" ] || { echo "FAIL: outputs missing"; fails=$((fails + 1)); }
-echo "cli: $((11 - fails)) passed, $fails failed"
+# myxo precision: a shipped scene by its subfolder name, shortened; bad options exit 2.
+prec=(precision precision/flailing-rear --set output.duration=0.05 --set output.frame_interval=0.01 --horizon 1
+      --integrators dopri5,rosenbrock --atols 2.5e-9 --reference-atol 2.5e-11)
+expect 0 "wrote" -- "$myxo" "${prec[@]}" --out "$dir/prec"
+[ -s "$dir/prec/precision.csv" ] && [ -s "$dir/prec/precision_runs.csv" ] && [ -s "$dir/prec/precision.png" ] &&
+  head -1 "$dir/prec/precision.csv" | grep -q "wall_s,cpu_s" && [ "$(wc -l < "$dir/prec/precision.csv")" -eq 4 ] ||
+  { echo "FAIL: precision outputs missing"; fails=$((fails + 1)); }
+expect 2 "euler" -- "$myxo" "${prec[@]}" --integrators euler --out "$dir/prec-bad"
+expect 2 "horizon" -- "$myxo" "${prec[@]}" --horizon 100 --out "$dir/prec-bad"
+expect 2 "atols" -- "$myxo" "${prec[@]}" --atols -1 --out "$dir/prec-bad"
+expect 2 "seeds" -- "$myxo" "${prec[@]}" --seeds 0 --out "$dir/prec-bad"
+expect 2 "cannot open" -- "$myxo" precision precision/none --out "$dir/prec-bad"
+echo "cli: $((17 - fails)) passed, $fails failed"
 [ "$fails" -eq 0 ]
