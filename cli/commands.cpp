@@ -260,6 +260,15 @@ int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
 }
 
 int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::string& out_dir) {
+  if (!p.replot.empty()) {  // plot again from a finished run's precision.csv and precision.json
+    const PrecisionReport rep = read_precision(p.replot);
+    const std::string png = (fs::path(p.replot) / "precision.png").string();
+    std::printf("%s", precision_table(rep).c_str());
+    plot_precision(rep, png);
+    std::printf("wrote %s\n", png.c_str());
+    return 0;
+  }
+  if (a.scenario.empty()) throw std::invalid_argument("precision: give a scenario (or --replot DIR)");
   const Scenario s = load(a);
   PrecisionOptions o;
   o.integrators = p.integrators;
@@ -297,14 +306,15 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
   const std::string csv = (fs::path(out_dir) / "precision.csv").string();
   write_precision_csv(rep, csv);
   write_precision_runs_csv(rep, (fs::path(out_dir) / "precision_runs.csv").string());
+  write_precision_meta(rep, (fs::path(out_dir) / "precision.json").string());
   std::printf("%s", precision_table(rep).c_str());
   std::string png;
   if (p.plot) {
     png = (fs::path(out_dir) / "precision.png").string();
     plot_precision(rep, png);
   }
-  std::printf("wrote %s, %s/precision_runs.csv%s%s\n", csv.c_str(), out_dir.c_str(), png.empty() ? "" : " and ",
-              png.c_str());
+  std::printf("wrote %s, %s/precision_runs.csv, precision.json%s%s\n", csv.c_str(), out_dir.c_str(),
+              png.empty() ? "" : " and ", png.c_str());
   return 0;
 }
 

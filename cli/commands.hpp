@@ -34,6 +34,7 @@ struct PrecisionArgs {
   double horizon = 10;              // s
   int seeds = 3;
   bool plot = true;
+  std::string replot;  // a finished --out directory: plot it again, run nothing
 };
 int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::string& out_dir);
 int cmd_list();

@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
   bool prec_no_plot = false;
   auto* precision = app.add_subcommand(
       "precision", "work-precision of the integrators on a scenario: error vs wall time against a tight reference");
-  precision->add_option("scenario", prec_args.scenario, "scenario file or shipped name (e.g. precision/collision)")
-      ->required();
+  prec_args.scenario.clear();
+  precision->add_option("scenario", prec_args.scenario, "scenario file or shipped name (e.g. precision/collision)");
   precision->add_option("--set", prec_args.sets, "override a scenario value, section.key=value in the file's units (repeatable)");
   precision->add_option("--out", prec_out, "output directory (precision.csv, precision_runs.csv, precision.png)")
       ->capture_default_str();
@@ -110,6 +110,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   precision->add_flag("--no-plot", prec_no_plot, "CSV and table only, no gnuplot PNG");
+  precision->add_option("--replot", prec.replot,
+                        "run nothing: draw DIR/precision.png again from DIR/precision.csv and precision.json")
+      ->check(CLI::ExistingDirectory);
 
   auto* list = app.add_subcommand("list", "list the shipped scenarios with their descriptions");
 

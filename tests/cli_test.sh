@@ -44,5 +44,9 @@ expect 2 "horizon" -- "$myxo" "${prec[@]}" --horizon 100 --out "$dir/prec-bad"
 expect 2 "atols" -- "$myxo" "${prec[@]}" --atols -1 --out "$dir/prec-bad"
 expect 2 "seeds" -- "$myxo" "${prec[@]}" --seeds 0 --out "$dir/prec-bad"
 expect 2 "cannot open" -- "$myxo" precision precision/none --out "$dir/prec-bad"
-echo "cli: $((17 - fails)) passed, $fails failed"
+expect 2 "give a scenario" -- "$myxo" precision --out "$dir/prec-bad"
+rm -f "$dir/prec/precision.png"
+expect 0 "wrote" -- "$myxo" precision --replot "$dir/prec"
+[ -s "$dir/prec/precision.png" ] || { echo "FAIL: replot wrote no PNG"; fails=$((fails + 1)); }
+echo "cli: $((19 - fails)) passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -139,6 +139,21 @@ TEST_CASE("precision: tiny scene, CSV columns present and finite") {
       CHECK(finite_number(r.at(c)));
     }
   CHECK(precision_table(rep).find("rosenbrock") != std::string::npos);
+  // Read back for a replot: the same rows.
+  write_precision_meta(rep, dir("precision.json"));
+  const PrecisionReport back = read_precision(dir.dir.string());
+  REQUIRE(back.rows.size() == rep.rows.size());
+  CHECK(back.scenario == rep.scenario);
+  CHECK(back.seeds == rep.seeds);
+  CHECK(back.cells == 6);
+  for (size_t i = 0; i < rep.rows.size(); ++i) {
+    CHECK(back.rows[i].integrator == rep.rows[i].integrator);
+    CHECK(back.rows[i].reference == rep.rows[i].reference);
+    CHECK(back.rows[i].wall_s == doctest::Approx(rep.rows[i].wall_s).epsilon(1e-5));
+    CHECK(back.rows[i].speed_below == rep.rows[i].speed_below);
+    CHECK(back.rows[i].power_rel == doctest::Approx(rep.rows[i].power_rel).epsilon(1e-5));
+  }
+  CHECK_THROWS_AS(read_precision(dir("missing")), std::runtime_error);
 }
 
 TEST_CASE("precision: the error of a run is measured against the reference of the same seed") {

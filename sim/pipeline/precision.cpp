@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "myxo/analysis.hpp"
 #include "myxo/analyze.hpp"
 #include "myxo/integrator.hpp"
@@ -371,6 +373,97 @@ void write_precision_runs_csv(const PrecisionReport& r, const std::string& path)
   write_file(path, o.str());
 }
 
+void write_precision_meta(const PrecisionReport& r, const std::string& path) {
+  const nlohmann::json j = {{"scenario", r.scenario},         {"cells", r.cells},
+                            {"duration_s", r.duration},       {"frame_interval_s", r.frame_interval},
+                            {"horizon_s", r.horizon},         {"deterministic", r.deterministic},
+                            {"seeds", r.seeds},               {"reference_integrator", r.reference().integrator},
+                            {"reference_atol_m", r.reference().atol}};
+  write_file(path, j.dump(2) + "\n");
+}
+
+PrecisionReport read_precision(const std::string& dir) {
+  const std::string meta_path = dir + "/precision.json", csv_path = dir + "/precision.csv";
+  PrecisionReport r;
+  try {
+    std::ifstream in(meta_path);
+    if (!in) throw std::runtime_error("cannot open");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    r.scenario = j.at("scenario").get<std::string>();
+    r.cells = j.at("cells").get<int>();
+    r.duration = j.at("duration_s").get<double>();
+    r.frame_interval = j.at("frame_interval_s").get<double>();
+    r.horizon = j.at("horizon_s").get<double>();
+    r.deterministic = j.at("deterministic").get<bool>();
+    r.seeds = j.at("seeds").get<std::vector<uint64_t>>();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(meta_path + ": " + e.what());
+  }
+  std::ifstream in(csv_path);
+  if (!in) throw std::runtime_error(csv_path + ": cannot open");
+  auto split = [](const std::string& line) {  // fields; the last (error) may be quoted with commas
+    std::vector<std::string> out;
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) {
+        out.push_back(cell);
+        cell.clear();
+      } else
+        cell += c;
+    }
+    out.push_back(cell);
+    return out;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> head = split(line);
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    if (it == head.end()) throw std::runtime_error(csv_path + ": no column " + name);
+    return static_cast<size_t>(it - head.begin());
+  };
+  auto d = [](const std::string& x) { return x.empty() || x == "nan" ? kNaN : std::strtod(x.c_str(), nullptr); };
+  auto below = [](const std::string& x) { return x.empty() ? -1 : std::atoi(x.c_str()); };
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split(line);
+    if (f.size() != head.size()) throw std::runtime_error(csv_path + ": a row has " + std::to_string(f.size()) + " fields, the header " + std::to_string(head.size()));
+    PrecisionRow w;
+    w.reference = f[col("role")] == "reference";
+    w.integrator = f[col("integrator")];
+    w.atol = d(f[col("atol_m")]);
+    w.seeds = std::atoi(f[col("seeds")].c_str());
+    w.failed = std::atoi(f[col("failed_seeds")].c_str());
+    w.wall_s = d(f[col("wall_s")]);
+    w.cpu_s = d(f[col("cpu_s")]);
+    w.accepted = d(f[col("accepted_steps")]);
+    w.rejected = d(f[col("rejected_steps")]);
+    w.rhs = d(f[col("rhs_evaluations")]);
+    w.w4_retries = d(f[col("w4_retries")]);
+    w.pos_err_max_um = d(f[col("pos_err_max_um")]);
+    w.pos_err_rms_um = d(f[col("pos_err_rms_um")]);
+    w.pos_err_max_norev_um = d(f[col("pos_err_max_norev_um")]);
+    w.speed.mean = d(f[col("speed_over_vb_mean")]);
+    w.speed.ci95 = d(f[col("speed_over_vb_ci95")]);
+    w.speed_err = d(f[col("speed_over_vb_err")]);
+    w.speed_below = below(f[col("speed_err_below_seed_spread")]);
+    w.alignment.mean = d(f[col("alignment_C_mean")]);
+    w.alignment.ci95 = d(f[col("alignment_C_ci95")]);
+    w.alignment_err = d(f[col("alignment_C_err")]);
+    w.alignment_below = below(f[col("alignment_err_below_seed_spread")]);
+    w.speed.n = w.alignment.n = w.seeds - w.failed;
+    w.power_rel = d(f[col("power_residual_rel")]);
+    w.power_rel_max = d(f[col("power_residual_rel_max")]);
+    w.power_quad_rel = d(f[col("power_quadrature_rel")]);
+    w.error = f[col("error")];
+    r.rows.push_back(w);
+  }
+  if (r.rows.empty() || !r.rows.front().reference) throw std::runtime_error(csv_path + ": no reference row first");
+  return r;
+}
+
 void plot_precision(const PrecisionReport& r, const std::string& png_path) {
   // Data: one gnuplot index block per integrator, in the order of first appearance.
   std::vector<std::string> integrators;
@@ -381,9 +474,10 @@ void plot_precision(const PrecisionReport& r, const std::string& png_path) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   // Which panels have anything to draw on a log scale.
   bool has[4] = {false, false, false, false};
+  bool norev = false;  // some cells reversed before the horizon: show the error without them too
   std::ostringstream dat;
   dat << "# wall_s pos_err_max_um speed_err_below speed_err_above C_err_below C_err_above power_rel "
-         "power_quad_rel atol_m pos_err_rms_um speed_err C_err\n";
+         "power_quad_rel atol_m pos_err_rms_um speed_err C_err pos_err_max_norev_um\n";
   for (const std::string& integ : integrators) {
     dat << "# " << integ << "\n";
     std::vector<const PrecisionRow*> rows;
@@ -403,9 +497,10 @@ void plot_precision(const PrecisionReport& r, const std::string& png_path) {
           << split(w->speed_err, w->speed_below, false) << " " << split(w->alignment_err, w->alignment_below, true)
           << " " << split(w->alignment_err, w->alignment_below, false) << " " << num(w->power_rel) << " "
           << num(w->power_quad_rel) << " " << num(w->atol) << " " << num(w->pos_err_rms_um) << " "
-          << num(w->speed_err) << " " << num(w->alignment_err) << "\n";
+          << num(w->speed_err) << " " << num(w->alignment_err) << " " << num(w->pos_err_max_norev_um) << "\n";
+      norev |= positive(w->pos_err_max_norev_um) && w->pos_err_max_norev_um < w->pos_err_max_um;
     }
-    if (rows.empty()) dat << "nan nan nan nan nan nan nan nan nan nan nan nan\n";  // keep the index numbering
+    if (rows.empty()) dat << "nan nan nan nan nan nan nan nan nan nan nan nan nan\n";  // keep the index numbering
     dat << "\n\n";
   }
   const std::string dat_path = png_path + ".dat";
@@ -421,7 +516,7 @@ void plot_precision(const PrecisionReport& r, const std::string& png_path) {
     << "set output " << analysis::gnuplot_quote(png_path) << "\n"
     << "set multiplot layout 2,2 title " << analysis::gnuplot_quote(head) << "\n"
     << "set logscale xy\nset grid\nset format x \"10^{%L}\"\nset format y \"10^{%L}\"\n"
-    << "set xlabel \"wall time per run (s)\"\nset key bottom left opaque\n";
+    << "set xlabel \"wall time per run (s)\"\nset key below maxrows 3\n";
   auto curves = [&](int ycol, const std::string& what, int pt) {
     std::ostringstream c;
     for (size_t i = 0; i < integrators.size(); ++i)
@@ -445,8 +540,15 @@ void plot_precision(const PrecisionReport& r, const std::string& png_path) {
   // (a)
   g << "set title " << analysis::gnuplot_quote("(a) positions at t = " + num(r.horizon, 4) + " s vs the reference, same seed") << "\n"
     << "set ylabel \"max error over particles (um)\"\n";
-  if (has[0])
-    g << "plot " << curves(2, "", 7) << labels(2) << "\n";
+  if (has[0]) {
+    g << "plot " << curves(2, norev ? ": all cells" : "", 7) << labels(2);
+    if (norev)
+      for (size_t i = 0; i < integrators.size(); ++i)
+        g << ", \\\n     " << D << " index " << i << " using 1:13 with linespoints dt 2 lw 1.5 pt 6 ps 1.2 lc rgb \""
+          << colours[i % 5] << "\" title "
+          << analysis::gnuplot_quote(integrators[i] + ": cells that reversed in neither run (reversal timing left out)");
+    g << "\n";
+  }
   else
     empty_panel("no position error to show");
   // (b) with the seed spread
@@ -465,14 +567,16 @@ void plot_precision(const PrecisionReport& r, const std::string& png_path) {
         << " with points pt 7 ps 1.5 lc rgb \"" << c << "\" notitle, \\\n     " << D << " index " << i << " using 1:"
         << col_below + 1 << " with points pt 6 ps 1.5 lc rgb \"" << c << "\" notitle";
     }
-    if (std::isfinite(ci) && ci > 0)
+    if (std::isfinite(ci) && ci > 0) {  // the constant sets the y range and the key, the arrow spans the panel
+      g << "set arrow 3 from graph 0, first " << num(ci) << " to graph 1, first " << num(ci)
+        << " nohead dt 2 lw 2 lc rgb \"black\"\n";
       p << ", \\\n     " << num(ci) << " with lines dt 2 lw 2 lc rgb \"black\" title "
         << analysis::gnuplot_quote("95% seed spread of the reference mean (filled: error below it)");
-    else
+    } else
       g << "set label 2 " << analysis::gnuplot_quote(r.deterministic ? "deterministic scene: no seed-to-seed spread"
                                                                       : "spread undefined (one seed)")
         << " at graph 0.02, 0.95\n";
-    g << "plot " << p.str() << labels(col_below) << "\nunset label 2\n";
+    g << "plot " << p.str() << labels(col_below) << "\nunset label 2\nunset arrow 3\n";
   };
   observable(1, "(b) time-mean speed / v_b over the run: |mean - reference mean|", "error (units of v_b)", 3, 11,
              ref.speed.ci95);

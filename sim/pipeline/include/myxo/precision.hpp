@@ -106,6 +106,11 @@ PrecisionReport run_precision(const Scenario& s, const PrecisionOptions& o,
 void write_precision_csv(const PrecisionReport& r, const std::string& path);
 // precision_runs.csv: one row per run (every seed).
 void write_precision_runs_csv(const PrecisionReport& r, const std::string& path);
+// precision.json: the report's metadata (scenario, cells, times, seeds, reference), for a replot.
+void write_precision_meta(const PrecisionReport& r, const std::string& path);
+// Reads dir/precision.csv and dir/precision.json back: the rows and metadata (no per-run data),
+// enough to plot again. Throws std::runtime_error naming the file on a missing or bad file.
+PrecisionReport read_precision(const std::string& dir);
 // The work-precision plot (2x2 panels, log-log error vs wall time, one curve per integrator) via
 // gnuplot; its data in png_path + ".dat". Throws std::runtime_error if gnuplot is missing or fails.
 void plot_precision(const PrecisionReport& r, const std::string& png_path);
