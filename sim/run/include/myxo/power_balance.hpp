@@ -14,8 +14,9 @@
 // The integrand -sum F^c.v is sampled at both ends of every accepted step (Simulation's step
 // hook) with the dynamics the step was taken with, and integrated per piece by composite
 // cubic-interpolation quadrature on the non-uniform step grid (4th order; see integrate()). The
-// same integral with the trapezoidal rule is kept as a check: their difference bounds the
-// quadrature error (docs/NUMERICS.md).
+// same integral with the trapezoidal rule is kept as a check: their difference estimates the
+// quadrature error where the integrand is smooth between step ends (not at jumps between them;
+// docs/NUMERICS.md).
 #include <cmath>
 #include <vector>
 
@@ -36,7 +37,7 @@ struct PowerBalanceResult {
 
   double residual() const { return balance - (energy_end - energy_start); }  // R, J
   double relative() const { return residual() / dissipated; }                // R / integral P_diss
-  // |R(cubic) - R(trapezoid)| / integral P_diss: an upper estimate of the quadrature's share.
+  // |R(cubic) - R(trapezoid)| / integral P_diss: an estimate of the quadrature's share.
   double quadrature_relative() const { return std::abs(balance - balance_trapezoid) / dissipated; }
 };
 
