@@ -3,19 +3,10 @@
 
 #include "myxo/init.hpp"
 #include "myxo/simulation.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
-
-namespace {
-ModelParams single_cell(double k_a, EngineKind engine) {
-  ModelParams m;
-  m.cell.k_a = k_a;
-  m.cell.engine = engine;
-  m.domain.periodic = false;
-  m.reversal.enabled = false;
-  return m;
-}
-}  // namespace
+using myxo::test::single_cell;
 
 TEST_CASE("a free distributed-engine cell glides straight at v_b within 1% (rigid and flexible)") {
   for (double k_a : {1e-15, 1e-18}) {

@@ -12,8 +12,10 @@
 #include "myxo/power_balance.hpp"
 #include "myxo/rng.hpp"
 #include "myxo/simulation.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
+using myxo::test::single_cell;
 
 namespace {
 
@@ -31,15 +33,6 @@ Population arc_cell(const CellParams& c, double turn) {
     a += step;
   }
   return p;
-}
-
-ModelParams single_cell(double k_a, EngineKind engine) {
-  ModelParams m;
-  m.cell.k_a = k_a;
-  m.cell.engine = engine;
-  m.domain.periodic = false;
-  m.reversal.enabled = false;
-  return m;
 }
 
 PowerBalanceResult balance_of(const ModelParams& m, const Population& init, double t_end, uint64_t seed = 1) {

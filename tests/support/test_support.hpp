@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "myxo/frame.hpp"
+#include "myxo/params.hpp"
 
 namespace myxo::test {
 
@@ -20,6 +21,16 @@ inline void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1
     f.position.push_back(y0 - i * l0 * std::sin(angle));
   }
   f.direction.push_back(k);
+}
+
+// Chapter 2 parameters for one cell on the open plane without reversals.
+inline ModelParams single_cell(double k_a, EngineKind engine) {
+  ModelParams m;
+  m.cell.k_a = k_a;
+  m.cell.engine = engine;
+  m.domain.periodic = false;
+  m.reversal.enabled = false;
+  return m;
 }
 
 // A fresh per-process scratch directory named after `prefix`, removed when it goes out of scope.
