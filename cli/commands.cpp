@@ -290,6 +290,10 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
   if (!scenario_uses_seed(s) && p.seeds > 1)
     std::fprintf(stderr, "myxo precision: note: %s does not depend on the seed (no reversals, %s start): one seed\n",
                  s.name.c_str(), "deterministic");
+  if (s.model.parallel_contacts == ParallelContacts::Interval)
+    std::fprintf(stderr, "myxo precision: note: contacts.parallel = \"interval\" is not the gradient of the contact "
+                         "energy within 10 degrees of parallel: the power-balance residual (c) is not zero there even "
+                         "for exact integration; (a) and (b) are unaffected\n");
   PrecisionReport rep;
   try {
     rep = run_precision(s, o, [&](const PrecisionRun& r, int done, int total) {

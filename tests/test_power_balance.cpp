@@ -135,6 +135,14 @@ TEST_CASE("powers: P_dissipated >= 0 and P_engine - P_dissipated = -sum F^c.v") 
   const Model::Power w = model.power(p, p.r);
   CHECK(w.dissipated > 0);
   CHECK(w.engine - w.dissipated == doctest::Approx(-w.conservative).epsilon(1e-9).scale(w.dissipated));
+  // The conservative power is -dE/dt along v: a central difference of E along the velocity.
+  Positions v;
+  model.velocity(p, p.r, v);
+  const double eps = 1e-4;  // s: moves particles by ~1e-11 m
+  const Positions rp = p.r + eps * v, rm = p.r - eps * v;
+  const double dEdt = (model.potential_energy(p, rp).total() - model.potential_energy(p, rm).total()) / (2 * eps);
+  CHECK(w.conservative != 0);
+  CHECK(w.conservative == doctest::Approx(-dEdt).epsilon(1e-4));
 }
 
 TEST_CASE("known answer: a bent flexible cell relaxes while gliding; integral (P_e - P_d) = E(T) - E(0)") {

@@ -2,7 +2,9 @@
 // Potential energy of the conservative force terms (J), one function per term: the forces of
 // LinearSpring, AngularSpring and BendingLimiter are exactly minus the gradients of these
 // energies, and SegmentContact's are minus the gradient of the sum of its
-// SegmentContact::segment_energy (each contact's (1/2) k^c (W - d)^2, half to each segment).
+// SegmentContact::segment_energy (each contact's (1/2) k^c (W - d)^2, half to each segment)
+// with the thesis's contact rule; with contacts.parallel = "interval" not within 10 degrees of
+// parallel, where the force is moved off the closest points (docs/MODEL.md D20).
 // Used by the overdamped power balance (myxo/power_balance.hpp, docs/NUMERICS.md). Each function
 // sums over the cells [first, last) in a fixed order.
 #include "myxo/population.hpp"

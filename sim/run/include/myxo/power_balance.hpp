@@ -3,7 +3,8 @@
 //
 // With engine forces F^e, conservative forces F^c = -grad E (linear and angular springs,
 // contacts, bending limiter; E their potential energy) and the velocity v = D^-1 (F^e + F^c)
-// of Eq. 2.1, every exact solution satisfies
+// of Eq. 2.1 (contacts: the thesis rule; contacts.parallel = "interval" is not conservative near
+// parallel, docs/MODEL.md D20), every exact solution satisfies
 //   P_engine - P_dissipated = dE/dt,  P_engine = sum F^e.v,  P_dissipated = sum (F^e + F^c).v,
 // since dE/dt = grad E . v = -sum F^c.v. The residual of a run is
 //   R = integral (P_engine - P_dissipated) dt - (E(T) - E(0)),
