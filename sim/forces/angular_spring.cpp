@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "myxo/forces.hpp"
+#include "myxo/segment.hpp"
 
 namespace myxo {
 
@@ -18,7 +19,7 @@ void AngularSpring::add(const ForceContext& ctx, int first, int last, Positions&
       const Eigen::Vector2d l2 = ctx.r.row(a + 2) - ctx.r.row(a + 1);
       const double n1 = l1.squaredNorm(), n2 = l2.squaredNorm();
       if (n1 <= 0 || n2 <= 0) continue;
-      const double alpha = std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2));
+      const double alpha = signed_angle(l1, l2);
       const double tau = k_ * alpha;
       const Eigen::Vector2d fi = (tau / n1) * Eigen::Vector2d(l1.y(), -l1.x());
       const Eigen::Vector2d fk = (tau / n2) * Eigen::Vector2d(l2.y(), -l2.x());

@@ -1,4 +1,5 @@
 #include "myxo/energy.hpp"
+#include "myxo/segment.hpp"
 
 #include <cmath>
 
@@ -24,7 +25,7 @@ double angular_spring_energy(const Population& pop, const Positions& r, double k
       const int a = c * N + i;
       const Eigen::Vector2d l1 = r.row(a + 1) - r.row(a), l2 = r.row(a + 2) - r.row(a + 1);
       if (l1.squaredNorm() <= 0 || l2.squaredNorm() <= 0) continue;  // as AngularSpring: no force, no energy
-      const double alpha = std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2));
+      const double alpha = signed_angle(l1, l2);
       e += 0.5 * k_a * alpha * alpha;
     }
   return e;

@@ -40,15 +40,18 @@ void PowerBalance::on_step(const StepView& s) {
   last_.ke = s.pop.ke;
 }
 
+void PowerBalance::add_open_piece(PowerBalanceResult& r) const {
+  if (t_.size() < 2) return;
+  r.engine_work += integrate(t_, pe_);
+  r.dissipated += integrate(t_, pd_);
+  r.balance += integrate(t_, pb_);
+  r.balance_trapezoid += integrate_trapezoid(t_, pb_);
+  r.nodes += static_cast<long>(t_.size());
+  ++r.pieces;
+}
+
 void PowerBalance::close_piece() {
-  if (t_.size() >= 2) {
-    closed_.engine_work += integrate(t_, pe_);
-    closed_.dissipated += integrate(t_, pd_);
-    closed_.balance += integrate(t_, pb_);
-    closed_.balance_trapezoid += integrate_trapezoid(t_, pb_);
-    closed_.nodes += static_cast<long>(t_.size());
-    ++closed_.pieces;
-  }
+  add_open_piece(closed_);
   t_.clear();
   pe_.clear();
   pd_.clear();
@@ -58,14 +61,7 @@ void PowerBalance::close_piece() {
 PowerBalanceResult PowerBalance::result() {
   if (!started_) throw std::logic_error("PowerBalance::result: no step was fed");
   PowerBalanceResult r = closed_;
-  if (t_.size() >= 2) {
-    r.engine_work += integrate(t_, pe_);
-    r.dissipated += integrate(t_, pd_);
-    r.balance += integrate(t_, pb_);
-    r.balance_trapezoid += integrate_trapezoid(t_, pb_);
-    r.nodes += static_cast<long>(t_.size());
-    ++r.pieces;
-  }
+  add_open_piece(r);
   r.t_end = t_.empty() ? closed_.t_start : t_.back();
   r.energy_end = model_.potential_energy(last_, last_.r).total();
   return r;

@@ -1,4 +1,5 @@
 #include "myxo/simulation.hpp"
+#include "myxo/segment.hpp"
 
 #include <omp.h>
 
@@ -110,7 +111,7 @@ bool Simulation::update_restriction() {
     for (int i = 0; i + 2 < N; ++i) {
       const Eigen::Vector2d l1 = pop_.r.row(c * N + i + 1) - pop_.r.row(c * N + i);
       const Eigen::Vector2d l2 = pop_.r.row(c * N + i + 2) - pop_.r.row(c * N + i + 1);
-      const double alpha = std::abs(std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2)));
+      const double alpha = std::abs(signed_angle(l1, l2));
       if (alpha > rp.alpha_c) bent[i] = bent[i + 1] = bent[i + 2] = 1;
     }
     for (int i = 0; i < N; ++i) {

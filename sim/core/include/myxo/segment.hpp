@@ -7,6 +7,12 @@
 
 namespace myxo {
 
+// Signed angle from l1 to l2 in (-pi, pi]: atan2 of cross and dot, accurate also near 0 and pi.
+// The bend alpha_i of an angular spring (thesis 2.2, docs/MODEL.md D3).
+inline double signed_angle(const Eigen::Vector2d& l1, const Eigen::Vector2d& l2) {
+  return std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2));
+}
+
 struct ClosestPoints {
   double s;             // parameter on segment 1 (P_1 in the thesis), in [0,1]
   double t;             // parameter on segment 2 (P_2), in [0,1]

@@ -65,6 +65,7 @@ class PowerBalance {
     double engine, dissipated, balance;  // P_engine, P_dissipated, -sum F^c.v (W)
   };
   Sample sample(const Population& pop, const Positions& r);
+  void add_open_piece(PowerBalanceResult& r) const;  // the open piece's integrals added to r
   void close_piece();
 
   Model model_;
