@@ -9,6 +9,7 @@ add_library(myxo_render STATIC
   src/camera.cpp
   src/cell_buffers.cpp
   src/capsule_pass.cpp
+  src/tile_pass.cpp
   src/floor_pass.cpp
   src/colour_maps.cpp
   src/colour_bar.cpp

@@ -61,17 +61,19 @@ void main() {
   vec4 a = texelFetch(points, base + lo);  // x, y, radius, 1 / |segment|^2
   float best = 1e30;
   int seg = lo;
+  float bt = 0.0;
   vec2 bq = vec2(0.0);
   for (int i = lo + st; i <= hi + 1; i += st) {
     vec4 b = texelFetch(points, base + i);
     vec2 pa = p - a.xy, ba = b.xy - a.xy;
-    vec2 q = pa - ba * clamp(dot(pa, ba) * a.w, 0.0, 1.0);
+    float t = clamp(dot(pa, ba) * a.w, 0.0, 1.0);
+    vec2 q = pa - ba * t;
     float d2 = dot(q, q);
-    if (d2 < best) { best = d2; seg = i - st; bq = q; }
+    if (d2 < best) { best = d2; seg = i - st; bq = q; bt = t; }
     a = b;
   }
-  seg += st / 2;  // a coarse segment takes the colour of the middle fine one
   bool owned = seg >= s0 && seg <= s1;
+  seg += min(int(bt * float(st)), st - 1);  // a coarse segment spans st fine ones: the one at t
   float cov = 0.0, cov_here = 0.0;  // drawn by this chunk; of the cell at this pixel
   vec3 c = vec3(0.0);
   if (sqrt(best) - br < 0.5) {
@@ -134,7 +136,7 @@ void add_chunks(const float* pts, int N, bool shadows, int per_chunk, float pad,
   for (int s0 = 0; s0 < N - 1; s0 += per_chunk) {
     const int s1 = std::min(s0 + per_chunk, N - 1) - 1;
     float ux = pts[4 * (s1 + 1)] - pts[4 * s0], uy = pts[4 * (s1 + 1) + 1] - pts[4 * s0 + 1];
-    const float len = std::hypot(ux, uy);
+    const float len = std::sqrt(ux * ux + uy * uy);
     if (len > 1e-3f) { ux /= len; uy /= len; } else { ux = 1; uy = 0; }
     float a0 = 1e30f, a1 = -1e30f, b0 = 1e30f, b1 = -1e30f;
     for (int pass = 0; pass < (shadows ? 2 : 1); ++pass)
@@ -170,7 +172,8 @@ int coarsest_stride(const float* pts, int N, bool shadows, float tol) {
         for (int j = 1; j < s && ok; ++j) {
           const float* q = a + 4 * j;
           const float t = std::clamp(((q[0] - a[0]) * ux + (q[1] - a[1]) * uy) / l2, 0.0f, 1.0f);
-          ok = std::hypot(q[0] - a[0] - t * ux, q[1] - a[1] - t * uy) < tol;
+          const float ex = q[0] - a[0] - t * ux, ey = q[1] - a[1] - t * uy;
+          ok = ex * ex + ey * ey < tol * tol;
         }
       }
     if (ok) return s;
@@ -210,7 +213,10 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
       dst[4 * k + 1] = sy;
       dst[4 * k + 2] = r;
       dst[4 * k + 3] = 0;
-      if (k > 0 && k < N) seg_px += std::hypot(sx - dst[4 * k - 4], sy - dst[4 * k - 3]);
+      if (k > 0 && k < N) {
+        const float dx = sx - dst[4 * k - 4], dy = sy - dst[4 * k - 3];
+        seg_px += std::sqrt(dx * dx + dy * dy);  // not hypot: its overflow care costs 4% of a 10k-cell frame
+      }
       x0 = std::min(x0, sx); x1 = std::max(x1, sx);
       y0 = std::min(y0, sy); y1 = std::max(y1, sy);
       rmax = std::max(rmax, r);

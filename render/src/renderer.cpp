@@ -14,6 +14,7 @@
 #include "osmesa_context.hpp"
 #include "scene.hpp"
 #include "text_overlay.hpp"
+#include "tile_pass.hpp"
 #include "floor_pass.hpp"
 
 namespace myxo::render {
@@ -44,6 +45,8 @@ struct Renderer::Impl {
   Text text;
   CellBuffers cells;
   CapsulePass capsules;
+  TilePass tiles;
+  TileBins bins;
   FloorPass floor_pass;
   GLuint fbo = 0, colour_rb = 0;  // MSAA target (samples > 1 only)
   std::vector<float> points;
@@ -57,10 +60,12 @@ struct Renderer::Impl {
   explicit Impl(const RenderOptions& o) : opt(o), ctx(o.width, o.height) {
     cells.create();
     capsules.create();
+    tiles.create();
     floor_pass.create();
     GLint max_samples = 1;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-    samples = std::clamp(opt.samples, 1, std::min(4, static_cast<int>(max_samples)));
+    // The top view's tile pass antialiases in its shader and draws one quad: extra samples would only add a blit.
+    samples = opt.view == View::Top ? 1 : std::clamp(opt.samples, 1, std::min(4, static_cast<int>(max_samples)));
     if (samples > 1) {  // single-sampled frames go straight to the OSMesa buffer: no blit
       glGenRenderbuffers(1, &colour_rb);
       glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
@@ -78,6 +83,7 @@ struct Renderer::Impl {
     ctx.make_current();
     cells.destroy();
     capsules.destroy();
+    tiles.destroy();
     floor_pass.destroy();
     if (fbo) glDeleteFramebuffers(1, &fbo);
     if (colour_rb) glDeleteRenderbuffers(1, &colour_rb);
@@ -195,7 +201,8 @@ struct Renderer::Impl {
       if (opt.colouring == Colouring::Cluster) glClearColor(0.87f, 0.88f, 0.90f, 1);
       else glClearColor(kBoxGL[0], kBoxGL[1], kBoxGL[2], 1);
       glClear(GL_COLOR_BUFFER_BIT);
-      capsules.draw(cells, cp);  // still scissored to the box: cells split at the edges
+      bin_segments(points, gpu_instances, f.N, vp, bins);
+      tiles.draw(cells, bins, f.N);  // still scissored to the box: cells split at the edges
     } else if (opt.view == View::Perspective) {
       const double m = 0.08 * std::max(scene.bounds.w(), scene.bounds.h());
       Bounds floor{scene.bounds.x0 - m, scene.bounds.x1 + m, scene.bounds.y0 - m, scene.bounds.y1 + m};

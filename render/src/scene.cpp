@@ -52,7 +52,10 @@ void colour(const Frame& f, const RenderOptions& opt, SceneData& s) {
       for (size_t k = 0; k < segs; ++k) put(s.colours, k, plain_colour());
       break;
     case Colouring::Speed: {
-      auto speed = [&](size_t p) { return std::hypot(f.velocity[2 * p], f.velocity[2 * p + 1]) / kUmPerMin; };
+      auto speed = [&](size_t p) {
+        const double vx = f.velocity[2 * p], vy = f.velocity[2 * p + 1];
+        return std::sqrt(vx * vx + vy * vy) / kUmPerMin;
+      };
       for (int c = 0; c < cells; ++c)
         for (int i = 0; i + 1 < N; ++i) {
           size_t p = static_cast<size_t>(c) * N + i;
