@@ -1,7 +1,9 @@
 #pragma once
-// Cells for every view, drawn in window-pixel space: the CPU projects each
-// cell's particles (axis at height W/2) and its drop-shadow points to pixels;
-// one instanced quad per drawn cell image; the fragment shader takes the
+// Cells in window-pixel space: the CPU projects each cell's particles (axis at
+// height W/2) and its drop-shadow points to pixels (project_cells, used by
+// every view). The perspective and front views then draw one instanced quad
+// per chunk of segments (CapsulePass; the top view uses tile_pass): the
+// fragment shader takes the
 // distance to the N-1 projected segments (capsule SDF with a radius varying
 // along the cell), giving antialiased coverage for free, a thin outline, a
 // darker leading pole and, for the 3D views, tube shading (impostor normal)
