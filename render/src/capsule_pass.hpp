@@ -3,12 +3,11 @@
 // height W/2) and its drop-shadow points to pixels (project_cells, used by
 // every view). The perspective and front views then draw one instanced quad
 // per chunk of segments (CapsulePass; the top view uses tile_pass): the
-// fragment shader takes the
-// distance to the N-1 projected segments (capsule SDF with a radius varying
-// along the cell), giving antialiased coverage for free, a thin outline, a
-// darker leading pole and, for the 3D views, tube shading (impostor normal)
-// plus a soft shadow on the substrate. Instances come sorted far-to-near
-// (painter's order), so no depth buffer is needed.
+// fragment shader takes the distance to the chunk's projected segments
+// (capsule SDF), giving antialiased coverage for free, a thin outline, a
+// darker leading pole, tube shading (impostor normal) and, in perspective, a
+// soft shadow on the substrate. Instances come sorted far-to-near (painter's
+// order), so no depth buffer is needed.
 #include <Eigen/Dense>
 #include <vector>
 
