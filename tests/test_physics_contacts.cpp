@@ -2,6 +2,7 @@
 // the broad phase (NeighbourGrid): geometry, force law, periodic images, completeness, cost.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -502,4 +503,37 @@ TEST_CASE("NeighbourGrid with a non-finite position (a run about to stop): no un
     grid.for_each_candidate(0, [&](int q) { near0.insert(q); });
     CHECK(near0.count(1) == 1);
   }
+}
+
+TEST_CASE("D23: segments of one cell fewer than same_cell_gap apart never touch; the limiter reaches min(W, l0)") {
+  const double W = kCell.W, l0_30 = (kCell.L - W) / 29;
+  CHECK(same_cell_gap(W, kCell.l0()) == 2);    // the thesis's N = 10: l0 = W, adjacent segments only
+  CHECK(same_cell_gap(W, l0_30) == 5);         // N = 30: 3 l0 = 0.47 um < W <= 4 l0
+  CHECK(same_cell_gap(W, kCell.L - W) == 2);   // N = 2
+  Population pop;
+  pop.resize(1, 30);
+  for (int i = 0; i < 30; ++i) pop.r.row(i) = Eigen::Vector2d(i * l0_30, 0);
+  NeighbourGrid grid;
+  grid.build(pop, pop.r, W, 0);
+  Frames fr;
+  const ForceContext ctx{pop, pop.r, fr, &grid};
+  auto force = [&](const ForceTerm& t) {
+    Positions F = Positions::Zero(pop.r.rows(), 2);
+    t.add(ctx, 0, 1, F);
+    return F;
+  };
+  // A straight cell at rest: nothing with D23, a push along the cell with the N = 10 rules.
+  CHECK(force(SegmentContact(kCell.k_c, W, 0, false, ParallelContacts::Thesis, same_cell_gap(W, l0_30))).norm() == 0);
+  CHECK(force(SegmentContact(kCell.k_c, W, 0, false, ParallelContacts::Thesis, 2)).norm() > 1e-12);
+  CHECK(limiter_reach(W, l0_30) == l0_30);
+  CHECK(limiter_reach(W, kCell.l0()) == W);
+  CHECK(force(BendingLimiter(kCell.k_c, limiter_reach(W, l0_30))).norm() == 0);
+  CHECK(force(BendingLimiter(kCell.k_c, W)).norm() > 1e-12);
+  // A hairpin: particles 15..29 come back 0.3 W above 0..14, so segment 28 lies over segment 0
+  // and is pushed off it (particle 0 down, particle 29 up).
+  for (int i = 15; i < 30; ++i) pop.r.row(i) = Eigen::Vector2d((29 - i) * l0_30, 0.3 * W);
+  grid.build(pop, pop.r, W, 0);
+  const Positions F = force(SegmentContact(kCell.k_c, W, 0, false, ParallelContacts::Thesis, same_cell_gap(W, l0_30)));
+  CHECK(F(0, 1) < -1e-12);
+  CHECK(F(29, 1) > 1e-12);
 }

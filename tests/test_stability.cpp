@@ -301,12 +301,12 @@ TEST_CASE("stability: N = 2 rods, free and colliding") {
   run_both("N 2, 60 degrees", params, oblique, 8.0);
 }
 
-// FINDING: with N = 30, l0 = 0.155 um < W, so segments i and i+2, i+3 of one straight cell are
-// closer than W: the contacts within a cell (and the bending limiter, 2 l0 < W) push a resting
-// cell apart: 26% stretch, above 5% after 2-4 ms, with both integrators. The thesis's rules assume
-// l0 >= W (N <= 10 at L = 10 W).
-TEST_CASE("stability: N = 30, free and colliding (known finding: contacts within a straight cell)" *
-          doctest::should_fail()) {
+// N = 30: l0 = 0.155 um < W, so segments i and i+2, i+3 of one straight cell are closer than W,
+// and so are particles i and i+2. Before docs/MODEL.md D23 the contacts within a cell and the
+// bending limiter (reach W) pushed a resting cell apart: 26% stretch after 2-4 ms, both
+// integrators. D23 keeps the thesis's meaning for l0 < W: no contact between segments fewer
+// than same_cell_gap apart, limiter reach min(W, l0).
+TEST_CASE("stability: N = 30, free and colliding") {
   auto params = [](const char* integ) {
     ModelParams m = base(integ);
     m.cell.N = 30;

@@ -9,8 +9,8 @@ void BendingLimiter::add(const ForceContext& ctx, int first, int last, Positions
       const int a = c * N + i;
       const Eigen::Vector2d d = ctx.r.row(a) - ctx.r.row(a + 2);
       const double len = d.norm();
-      if (len >= W_ || len <= 0) continue;
-      const Eigen::Vector2d f = (-k_ * (len - W_) / len) * d;  // pushes r_i away from r_{i+2}
+      if (len >= reach_ || len <= 0) continue;
+      const Eigen::Vector2d f = (-k_ * (len - reach_) / len) * d;  // pushes r_i away from r_{i+2}
       F.row(a) += f;
       F.row(a + 2) -= f;
     }

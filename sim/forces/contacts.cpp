@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -6,6 +7,13 @@
 #include "myxo/segment.hpp"
 
 namespace myxo {
+
+int same_cell_gap(double W, double l0) {
+  if (!(l0 > 0)) return 2;
+  return std::max(2, 1 + static_cast<int>(std::ceil(W / l0 - 1e-9)));  // l0 = W within rounding: 2
+}
+
+double limiter_reach(double W, double l0) { return l0 < W * (1 - 1e-9) ? l0 : W; }
 
 // Each cell gathers the contact forces on its own segment ends, so a pair is
 // evaluated once from each side. The pair is always solved in a canonical
@@ -20,7 +28,7 @@ void SegmentContact::for_each_contact(const ForceContext& ctx, int c, Fn&& fn) c
     const int ps = c * N + i;
     ctx.grid->for_each_candidate(s, [&](int q) {
       const int cq = q / spc, j = q % spc;
-      if (q == s || (cq == c && std::abs(i - j) < 2)) return;  // adjacent segments share an end
+      if (q == s || (cq == c && std::abs(i - j) < gap_)) return;  // neighbours along one cell
       const int pq = cq * N + j;
       const bool s_first = s < q;
       const int p1 = s_first ? ps : pq, p2 = s_first ? pq : ps;
@@ -57,9 +65,9 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
   const bool same_cell = p1 / N == p2 / N;
   // Fig 3.3A: a contact at the P = 0 end of a segment other than the first is the same contact
   // as at the P = 1 end of the previous segment: count it once. Exception: that previous
-  // segment is adjacent to the other segment (same cell), so the pair is never checked.
-  if (s == 0 && i1 > 0 && !(same_cell && std::abs(i1 - 1 - i2) < 2)) return false;
-  if (t == 0 && i2 > 0 && !(same_cell && std::abs(i2 - 1 - i1) < 2)) return false;
+  // segment is a near neighbour of the other segment (same cell), so the pair is never checked.
+  if (s == 0 && i1 > 0 && !(same_cell && std::abs(i1 - 1 - i2) < gap_)) return false;
+  if (t == 0 && i2 > 0 && !(same_cell && std::abs(i2 - 1 - i1) < gap_)) return false;
   // Fig 3.3B: an end-to-end contact is dropped when the same end also touches an interior
   // point of a segment adjacent to the other segment (that lateral contact separates the cells).
   const bool end1 = s == 0 || s == 1, end2 = t == 0 || t == 1;
@@ -68,13 +76,13 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
   const Eigen::Vector2d x2 = ctx.r.row(t == 0 ? p2 : p2 + 1).transpose() + shift;
   for (int d : {-1, 1}) {
     const int j2 = i2 + d;  // neighbours of segment 2, in its cell
-    if (j2 >= 0 && j2 < spc && !(same_cell && std::abs(j2 - i1) < 2)) {
+    if (j2 >= 0 && j2 < spc && !(same_cell && std::abs(j2 - i1) < gap_)) {
       const int q = p2 + d;
       if (touches_interior(x1, ctx.r.row(q).transpose() + shift, ctx.r.row(q + 1).transpose() + shift, W_))
         return false;
     }
     const int j1 = i1 + d;  // neighbours of segment 1
-    if (j1 >= 0 && j1 < spc && !(same_cell && std::abs(j1 - i2) < 2)) {
+    if (j1 >= 0 && j1 < spc && !(same_cell && std::abs(j1 - i2) < gap_)) {
       const int q = p1 + d;
       if (touches_interior(x2, ctx.r.row(q), ctx.r.row(q + 1), W_)) return false;
     }

@@ -31,15 +31,16 @@ double angular_spring_energy(const Population& pop, const Positions& r, double k
   return e;
 }
 
-double bending_limiter_energy(const Population& pop, const Positions& r, double k_c, double W, int first, int last) {
+double bending_limiter_energy(const Population& pop, const Positions& r, double k_c, double reach, int first,
+                              int last) {
   const int N = pop.N;
   double e = 0;
   for (int c = first; c < last; ++c)
     for (int i = 0; i + 2 < N; ++i) {
       const int a = c * N + i;
       const double len = (r.row(a) - r.row(a + 2)).norm();
-      if (len >= W || len <= 0) continue;  // as BendingLimiter
-      e += 0.5 * k_c * (W - len) * (W - len);
+      if (len >= reach || len <= 0) continue;  // as BendingLimiter
+      e += 0.5 * k_c * (reach - len) * (reach - len);
     }
   return e;
 }

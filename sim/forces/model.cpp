@@ -19,10 +19,12 @@ Model::Model(const ModelParams& params)
     terms_.push_back(std::make_unique<RearEngine>(c.F_e));
   if (contacts_) {
     const double box = p_.domain.periodic ? p_.domain.side : 0.0;
-    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box, ch3, p_.parallel_contacts);
+    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box, ch3, p_.parallel_contacts,
+                                                    same_cell_gap(c.W, c.l0()));
     contact_ = contact.get();
     terms_.push_back(std::move(contact));
-    if (p_.bending_limiter && !ch3 && c.N >= 3) terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, c.W));
+    if (p_.bending_limiter && !ch3 && c.N >= 3)
+      terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, limiter_reach(c.W, c.l0())));
   }
   for (const auto& t : terms_)
     engine_term_.push_back(dynamic_cast<const DistributedEngine*>(t.get()) != nullptr ||
@@ -133,7 +135,7 @@ EnergyTerms Model::potential_energy(const Population& pop, const Positions& r) {
     const std::vector<double> seg = segment_energy(pop, r);
     for (double x : seg) e.contact += x;  // fixed order: the same sum for any thread count
     if (p_.bending_limiter && p_.rules != Rules::Chapter3 && c.N >= 3)
-      e.limiter = bending_limiter_energy(pop, r, c.k_c, c.W, 0, cells);
+      e.limiter = bending_limiter_energy(pop, r, c.k_c, limiter_reach(c.W, c.l0()), 0, cells);
   }
   return e;
 }

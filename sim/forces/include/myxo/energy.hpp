@@ -15,8 +15,10 @@ namespace myxo {
 double linear_spring_energy(const Population& pop, const Positions& r, double k_l, double l0, int first, int last);
 // sum_i (1/2) k^a alpha_i^2, alpha_i = atan2(l_i x l_{i+1}, l_i . l_{i+1}) (docs/MODEL.md D3).
 double angular_spring_energy(const Population& pop, const Positions& r, double k_a, int first, int last);
-// sum_i (1/2) k^c (W - |r_i - r_{i+2}|)^2 over the pairs closer than W (Chapter 2 limiter).
-double bending_limiter_energy(const Population& pop, const Positions& r, double k_c, double W, int first, int last);
+// sum_i (1/2) k^c (reach - |r_i - r_{i+2}|)^2 over the pairs closer than reach (Chapter 2
+// limiter; reach = min(W, l0), docs/MODEL.md D23).
+double bending_limiter_energy(const Population& pop, const Positions& r, double k_c, double reach, int first,
+                              int last);
 
 // Potential energy split by term, J.
 struct EnergyTerms {

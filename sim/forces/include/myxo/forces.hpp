@@ -86,9 +86,11 @@ class SegmentContact final : public ForceTerm {
   // endpoint and no end-to-end contact next to a lateral one.
   // parallel: where the force acts on nearly parallel segments (docs/MODEL.md D20): the thesis's
   // closest points, or the middle of their overlap blended into them (`interval_contact`).
+  // gap: segments i, j of one cell with |i - j| < gap are never in contact (same_cell_gap).
   SegmentContact(double k_c, double W, double box, bool chapter3 = false,
-                 ParallelContacts parallel = ParallelContacts::Thesis)
-      : k_(k_c), W_(W), box_(box), chapter3_(chapter3), interval_(parallel == ParallelContacts::Interval) {}
+                 ParallelContacts parallel = ParallelContacts::Thesis, int gap = 2)
+      : k_(k_c), W_(W), box_(box), chapter3_(chapter3), interval_(parallel == ParallelContacts::Interval),
+        gap_(gap) {}
   std::string name() const override { return "SegmentContact"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   // Strain energy per segment of cells [first, last) (thesis 5.2): each contact's
@@ -106,16 +108,25 @@ class SegmentContact final : public ForceTerm {
                       double s, double t) const;
   double k_, W_, box_;
   bool chapter3_, interval_;
+  int gap_;
 };
 
-// Chapter 2 limiter: pushes r_i and r_{i+2} apart when closer than W.
+// The smallest index distance at which two segments of one straight cell at rest are W or more
+// apart: |i - j| - 1 rest lengths l0 lie between them (docs/MODEL.md D23). 2 (adjacent segments
+// only) for l0 >= W, the thesis's cells; 5 for N = 30.
+int same_cell_gap(double W, double l0);
+// BendingLimiter's reach: min(W, l0), and exactly W when l0 = W within rounding (D23).
+double limiter_reach(double W, double l0);
+
+// Chapter 2 limiter: pushes r_i and r_{i+2} apart when closer than `reach`: W in the thesis
+// (l0 = W), min(W, l0) in general, which keeps its bend threshold of 120 degrees (D23).
 class BendingLimiter final : public ForceTerm {
  public:
-  BendingLimiter(double k_c, double W) : k_(k_c), W_(W) {}
+  BendingLimiter(double k_c, double reach) : k_(k_c), reach_(reach) {}
   std::string name() const override { return "BendingLimiter"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
  private:
-  double k_, W_;
+  double k_, reach_;
 };
 
 // Tangents and normals. Chapter 2: t_i along -k^e (l_{i-1} + l_i). Chapter 3 (Fig 3.2):
