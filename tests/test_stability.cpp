@@ -337,13 +337,11 @@ TEST_CASE("stability: cells placed overlapping (side by side 0.3 W apart; crossi
   run_both("overlap crossing", plain, cross, 8.0, 8.0);
 }
 
-// FINDING: rosenbrock with the thesis's contact rule on two exactly parallel overlapping cells
-// stretches a spring by 43% (dopri5: 0.4%; rosenbrock at atol 2.5e-11: 0.4%). The finite-difference
-// Jacobian is taken across the rule's jump at parallel (D20): entries ~ jump / increment. Its
-// steps then have true local errors of 60-600 atol while the error estimate says <= 1.
-// With contacts.parallel = "interval" the same run is right (above).
-TEST_CASE("stability: overlapping parallel cells, rosenbrock, thesis contacts (known finding: Jacobian across a jump)" *
-          doctest::should_fail()) {
+// Rosenbrock with the thesis's contact rule on two exactly parallel overlapping cells: with a
+// forward-difference Jacobian, taken across the rule's jump at parallel (D20, entries ~ jump /
+// increment), a spring stretched by 43% (dopri5: 0.4%); the minmod Jacobian (docs/NUMERICS.md)
+// takes the smooth side's derivative.
+TEST_CASE("stability: overlapping parallel cells, rosenbrock, thesis contacts") {
   run_with({"rosenbrock"}, "overlap side by side", plain, side_by_side, 8.0, 2.0);
 }
 
@@ -370,7 +368,8 @@ TEST_CASE("stability: an angular spring bent to pi (a hairpin), dopri5") {
 
 // FINDING: rosenbrock on the hairpin stretches a spring by 27% at atol 2.5e-10 and 2.5e-12 alike
 // (dopri5: 4.1%); without contacts too (24%). The angular spring's force flips sign at
-// alpha = +-pi, and the finite-difference Jacobian is taken across that flip.
+// alpha = +-pi, which is where the hairpin starts: the minmod Jacobian does not help (26.6%),
+// the stages straddle the flip itself.
 TEST_CASE("stability: an angular spring bent to pi, rosenbrock (known finding: Jacobian across a jump)" *
           doctest::should_fail()) {
   run_with({"rosenbrock"}, "hairpin", plain, hairpin, 8.0);
@@ -393,11 +392,10 @@ TEST_CASE("stability: coincident particles (zero-length springs) separate to the
   run_with({"dopri5"}, "N 2, both particles coincident", rod, collapsed, 8.0, 0.0, true);
 }
 
-// FINDING: an N = 2 rod with both particles at one point stays collapsed under rosenbrock (spring
-// length 0 after 8 s; dopri5: l0): the finite-difference Jacobian of the zero-length spring is
-// ~ k^l l0 / increment, and the stage equations then suppress the motion.
-TEST_CASE("stability: N = 2 rod collapsed to a point, rosenbrock (known finding: Jacobian at a singular point)" *
-          doctest::should_fail()) {
+// An N = 2 rod with both particles at one point, rosenbrock: with a forward-difference Jacobian
+// (~ k^l l0 / increment at the zero-length spring) the stage equations suppressed the motion and
+// the rod stayed collapsed (spring length 0 after 8 s; dopri5: l0); minmod separates it.
+TEST_CASE("stability: N = 2 rod collapsed to a point, rosenbrock") {
   auto rod = [](const char* integ) {
     ModelParams m = base(integ);
     m.cell.N = 2;

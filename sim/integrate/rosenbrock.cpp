@@ -82,16 +82,28 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
       delta[static_cast<size_t>(i)] = yp - yi;  // exactly representable increment
     }
   }
+  // Forward and backward differences per entry: their mean where they agree within a factor 3
+  // (smooth, or a kink such as a contact's onset: every straight N = 10 cell has its segments
+  // i, i+2 exactly W apart), else the smaller one if they agree in sign, else 0 (minmod): across
+  // a jump within an increment (a rule switching, a zero-length spring) one of them is ~ jump /
+  // increment and the other the smooth side's derivative (docs/NUMERICS.md).
   for (int k = 0; k < nb_; ++k) {
-    ytmp_ = y;
-    double* yp = ytmp_.data();
-    for (int c = 0; c < blocks_; ++c) yp[c * nb_ + k] += delta[static_cast<size_t>(c * nb_ + k)];
-    sys.rhs(t, ytmp_, ftmp_);
-    ++stats_.rhs_evaluations;
-    const double *f1 = ftmp_.data(), *f0 = f0_.data();
+    for (int side = 0; side < 2; ++side) {
+      ytmp_ = y;
+      double* yp = ytmp_.data();
+      for (int c = 0; c < blocks_; ++c) yp[c * nb_ + k] += (side ? -1 : 1) * delta[static_cast<size_t>(c * nb_ + k)];
+      sys.rhs(t, ytmp_, side ? fback_ : ftmp_);
+      ++stats_.rhs_evaluations;
+    }
+    const double *f1 = ftmp_.data(), *f0 = f0_.data(), *fm = fback_.data();
     for (int c = 0; c < blocks_; ++c) {
       const double inv = 1.0 / delta[static_cast<size_t>(c * nb_ + k)];
-      for (int i = 0; i < nb_; ++i) J_(i, c * nb_ + k) = (f1[c * nb_ + i] - f0[c * nb_ + i]) * inv;
+      for (int i = 0; i < nb_; ++i) {
+        const int q = c * nb_ + i;
+        const double jf = (f1[q] - f0[q]) * inv, jb = (f0[q] - fm[q]) * inv;
+        const double minmod = jf * jb <= 0 ? 0.0 : (std::abs(jf) < std::abs(jb) ? jf : jb);
+        J_(i, c * nb_ + k) = std::abs(jf - jb) <= 0.5 * (std::abs(jf) + std::abs(jb)) ? 0.5 * (jf + jb) : minmod;
+      }
     }
   }
   ++jac_evals_;
@@ -132,7 +144,7 @@ void Rosenbrock::solve_in_place(Positions& r) {
 double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
   const Tableau& T = tableau();
   const auto rows = y.rows();
-  for (Positions* p : {&f0_, &ytmp_, &ftmp_, &ynew_, &err_, &u_[0], &u_[1], &u_[2], &u_[3]})
+  for (Positions* p : {&f0_, &ytmp_, &ftmp_, &fback_, &ynew_, &err_, &u_[0], &u_[1], &u_[2], &u_[3]})
     if (p->rows() != rows) p->resize(rows, 2);
   if (J_.cols() != y.size()) jac_age_ = -1;
 

@@ -60,7 +60,7 @@ class Rosenbrock final : public Integrator {
   int blocks_ = 0;
   Eigen::MatrixXd J_;  // nb x (nb * blocks): block c in columns [c*nb, (c+1)*nb)
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> lu_;
-  Positions f0_, ytmp_, ftmp_, ynew_, err_;
+  Positions f0_, ytmp_, ftmp_, fback_, ynew_, err_;
   Positions u_[4];
 };
 
