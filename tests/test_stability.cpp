@@ -405,13 +405,22 @@ TEST_CASE("stability: N = 2 rod collapsed to a point, rosenbrock") {
   run_with({"rosenbrock"}, "N 2, both particles coincident", rod, collapsed, 8.0, 0.0, true);
 }
 
-// FINDING: a cell of N = 10 with all particles at one point stops at t = 0 with both integrators
-// (step collapsed below solver.min_step): the angular spring forces k^a alpha / |l| diverge as the
-// springs leave zero length.
-TEST_CASE("stability: all ten particles of a cell at one point (known finding: singular angular forces)" *
+// A cell of N = 10 with all particles at one point. Before docs/MODEL.md D24 it stopped at t = 0
+// with both integrators (step collapsed below solver.min_step): the angular spring forces
+// k^a alpha / |l| diverged as the springs left zero length. With the lever arm at least l0/10
+// dopri5 separates it to the rest length.
+TEST_CASE("stability: all ten particles of a cell at one point, dopri5") {
+  auto collapsed = [](const ModelParams& m) { return cells(1, m.cell); };
+  run_with({"dopri5"}, "all particles coincident", plain, collapsed, 8.0, 0.0, true);
+}
+
+// FINDING: rosenbrock keeps that cell collapsed (9 steps over 8 s, shortest spring 2e-8 l0): the
+// zero-length springs' pushes cancel on every inner particle, and the stage equations with the
+// Jacobian of that state suppress the motion of the ends (the N = 2 case, one spring, separates).
+TEST_CASE("stability: all ten particles of a cell at one point, rosenbrock (known finding: stays collapsed)" *
           doctest::should_fail()) {
   auto collapsed = [](const ModelParams& m) { return cells(1, m.cell); };
-  run_both("all particles coincident", plain, collapsed, 8.0, 0.0, true);
+  run_with({"rosenbrock"}, "all particles coincident", plain, collapsed, 8.0, 0.0, true);
 }
 
 // ---- accepted error estimates ----

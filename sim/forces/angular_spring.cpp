@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "myxo/forces.hpp"
@@ -21,8 +22,11 @@ void AngularSpring::add(const ForceContext& ctx, int first, int last, Positions&
       if (n1 <= 0 || n2 <= 0) continue;
       const double alpha = signed_angle(l1, l2);
       const double tau = k_ * alpha;
-      const Eigen::Vector2d fi = (tau / n1) * Eigen::Vector2d(l1.y(), -l1.x());
-      const Eigen::Vector2d fk = (tau / n2) * Eigen::Vector2d(l2.y(), -l2.x());
+      // The lever arm is at least l_min: a spring just leaving zero length would otherwise
+      // turn a finite torque into an unbounded force (D24). l_min = l0/10: never met at the
+      // thesis's strains (a few %), so the force is the energy's gradient there.
+      const Eigen::Vector2d fi = (tau / std::max(n1, l_min2_)) * Eigen::Vector2d(l1.y(), -l1.x());
+      const Eigen::Vector2d fk = (tau / std::max(n2, l_min2_)) * Eigen::Vector2d(l2.y(), -l2.x());
       F.row(a) += fi;
       F.row(a + 2) += fk;
       F.row(a + 1) -= fi + fk;

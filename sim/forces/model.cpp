@@ -12,7 +12,7 @@ Model::Model(const ModelParams& params)
   const bool ch3 = p_.rules == Rules::Chapter3;
   const CellParams& c = p_.cell;
   terms_.push_back(std::make_unique<LinearSpring>(c.k_l, c.l0()));
-  if (c.N >= 3 && c.k_a > 0) terms_.push_back(std::make_unique<AngularSpring>(c.k_a));
+  if (c.N >= 3 && c.k_a > 0) terms_.push_back(std::make_unique<AngularSpring>(c.k_a, 0.1 * c.l0()));
   if (c.engine == EngineKind::Distributed)
     terms_.push_back(std::make_unique<DistributedEngine>(c.F_e));
   else

@@ -51,11 +51,12 @@ class LinearSpring final : public ForceTerm {
 // Torques k^a alpha_i about r_{i+1} on particles i and i+2 (thesis 2.2).
 class AngularSpring final : public ForceTerm {
  public:
-  explicit AngularSpring(double k_a) : k_(k_a) {}
+  // l_min: shortest lever arm (docs/MODEL.md D24); 0 = the thesis's 1 / |l| at any length.
+  explicit AngularSpring(double k_a, double l_min = 0) : k_(k_a), l_min2_(l_min * l_min) {}
   std::string name() const override { return "AngularSpring"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
  private:
-  double k_;
+  double k_, l_min2_;
 };
 
 // F^e/N along the tangent on every particle.
