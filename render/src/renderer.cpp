@@ -110,6 +110,29 @@ struct Renderer::Impl {
     return L;
   }
 
+  struct TitleFit {
+    int font_in = -1;  // the layout font it was fitted for
+    std::string shown;
+    int font = 0, width = 0;
+  } title_fit;
+
+  void fit_title(int layout_font, int room) {
+    std::string title = opt.title;
+    int font = layout_font, w = text.size(title, font).width;
+    if (w > room) {
+      font = std::max(layout_font * 2 / 3, layout_font * room / std::max(w, 1));
+      w = text.size(title, font).width;
+    }
+    std::string shown = title;
+    while (w > room && !title.empty()) {
+      while (!title.empty() && (static_cast<unsigned char>(title.back()) & 0xC0) == 0x80) title.pop_back();
+      if (!title.empty()) title.pop_back();  // the lead byte of the last UTF-8 code point
+      shown = title + "…";
+      w = text.size(shown, font).width;
+    }
+    title_fit = {layout_font, shown, font, w};
+  }
+
   void furniture(const Frame& f, const Layout& L, const Camera& cam, const Scale& scale) {
     BarStyle st{L.font, {40, 40, 40}};
     const int baseline_top = L.top - L.font * 5 / 8;
@@ -120,20 +143,9 @@ struct Renderer::Impl {
     text.put(out, buf, {L.plot.x, baseline_top}, L.font, st.ink);
     if (!opt.title.empty()) {  // right of the time stamp; a long title shrinks, then is cut with an ellipsis
       const int x0 = L.plot.x + 6 * L.font, room = opt.width - x0 - L.font / 2;
-      std::string title = opt.title;
-      int font = L.font, w = text.size(title, font).width;
-      if (w > room) {
-        font = std::max(L.font * 2 / 3, L.font * room / std::max(w, 1));
-        w = text.size(title, font).width;
-      }
-      std::string shown = title;
-      while (w > room && !title.empty()) {
-        while (!title.empty() && (static_cast<unsigned char>(title.back()) & 0xC0) == 0x80) title.pop_back();
-        if (!title.empty()) title.pop_back();  // the lead byte of the last UTF-8 code point
-        shown = title + "…";
-        w = text.size(shown, font).width;
-      }
-      text.put(out, shown, {std::max(x0, (opt.width - w) / 2), baseline_top}, font, st.ink);
+      if (title_fit.font_in != L.font) fit_title(L.font, room);  // once per renderer: the layout is fixed
+      text.put(out, title_fit.shown, {std::max(x0, (opt.width - title_fit.width) / 2), baseline_top}, title_fit.font,
+               st.ink);
     }
     if (cam.um_per_px > 0)
       draw_scale_bar(out, {L.plot.x, opt.height - L.bottom / 3}, cam.um_per_px, L.plot.width / 5, text, st);
