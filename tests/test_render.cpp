@@ -140,6 +140,23 @@ TEST_CASE("render: cells a few pixels long (drawn as one quad, coarse polyline) 
   CHECK(dark(at(r, img, 1.0, 10.0)));    // periodic image
 }
 
+TEST_CASE("render: a coarse polyline keeps per-segment colours (strain along a straight cell)") {
+  // At 96 x 64 px the straight cell 0 is one coarse segment over 9 fine ones; three_cells gives
+  // its segments energies rising by 10^(3/26) each (magma, log scale). The colour must follow the
+  // fine segment under the pixel: it used to be the middle segment's along the whole cell.
+  RenderOptions o = small(Colouring::Strain);
+  o.width = 96;
+  o.height = 64;
+  Renderer r(o);
+  const cv::Mat img = r.draw(testing::three_cells()).clone();
+  // Cell 0 runs from x = 6 um (particle 0, segment 0) to 10.5 um (segment 8); its leading pole
+  // (x = 6) is darkened, so compare points inside segments 2 and 7 away from both poles.
+  const cv::Vec3b seg2 = at(r, img, 7.25, 6.0), seg7 = at(r, img, 9.75, 6.0);
+  INFO("segment 2 BGR ", int(seg2[0]), ",", int(seg2[1]), ",", int(seg2[2]), "; segment 7 ", int(seg7[0]), ",",
+       int(seg7[1]), ",", int(seg7[2]));
+  CHECK(sum(seg7) > sum(seg2) + 40);  // magma brightens with energy
+}
+
 TEST_CASE("render: the leading pole is darker than the cell body") {
   Renderer r(small());
   const cv::Mat img = r.draw(testing::three_cells()).clone();
