@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 #include <utility>
 
 #include "myxo/dopri5.hpp"
@@ -157,6 +159,36 @@ TEST_CASE("dopri5 never accepts a step with a non-finite error: it stops with In
   CHECK(dp.max_accepted_error() > 0);
   CHECK(std::isfinite(dp.max_accepted_error()));
   CHECK(dp.max_accepted_error() <= 1.0);
+}
+
+// One row NaN from the start, the others decaying: the error estimate's max may skip the NaN
+// (Eigen's maxCoeff does not propagate it), so the new state decides. Both integrators must cut
+// the step down to the floor and stop (dopri5 used to grow h on such rejections and never stop),
+// and failed_row() names the NaN row. The rhs stops the test with another error if they loop.
+TEST_CASE("a NaN in one row only: both integrators stop at the floor and name that row") {
+  struct OneNaN final : OdeSystem {
+    long calls = 0;
+    void rhs(double, const Positions& y, Positions& f) override {
+      if (++calls > 100000) throw std::runtime_error("integrator does not stop");
+      f = -y;
+      f(2, 1) = std::numeric_limits<double>::quiet_NaN();
+    }
+    int block_rows() const override { return 1; }
+  };
+  for (int which = 0; which < 2; ++which) {
+    CAPTURE(which);
+    OneNaN sys;
+    std::unique_ptr<Integrator> integ;
+    if (which == 0)
+      integ = std::make_unique<Dopri5>(1e-8, 0.5, 1e-3, 1e-10);
+    else
+      integ = std::make_unique<Rosenbrock>(1e-8, 0.5, 1e-3, 1e-10);
+    Positions y = Positions::Ones(4, 2);
+    double t = 0;
+    CHECK_THROWS_AS(integ->step(sys, t, y, 1.0), IntegrationError);
+    CHECK(t == 0);
+    CHECK(integ->failed_row() == 2);
+  }
 }
 
 TEST_CASE("make_integrator knows dopri5 and rosenbrock") {

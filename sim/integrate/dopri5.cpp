@@ -64,6 +64,8 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     if (h < min_step_) {
       std::ostringstream msg;
       msg << "Dormand-Prince step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
+      // After a rejection ytmp_ holds that attempt's error estimate: the row behind the collapse.
+      note_failure(last_rejected ? &ytmp_ : nullptr, last_rejected ? &ynew_ : nullptr);
       throw IntegrationError(msg.str());
     }
     ytmp_ = y + h * a21 * k1_;
@@ -84,7 +86,9 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     const double st_num = (k7_ - k6_).squaredNorm(), st_den = (ynew_ - ytmp_).squaredNorm();
     ytmp_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
     const double err = ytmp_.cwiseAbs().maxCoeff() / atol_;
-    if (std::isfinite(err) && err <= 1.0 && ynew_.allFinite()) {
+    // maxCoeff may skip NaN entries: the new state is checked as well.
+    const bool finite = std::isfinite(err) && ynew_.allFinite();
+    if (finite && err <= 1.0) {
       ++stats_.accepted;
       max_accepted_err_ = std::max(max_accepted_err_, err);
       detect_stiffness(st_den > 0 ? h * std::sqrt(st_num / st_den) : 0.0, t + h);
@@ -99,8 +103,9 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     }
     ++stats_.rejected;
     last_rejected = true;
-    // A non-finite estimate is never accepted: shrink hard.
-    const double fac = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.1;
+    // A non-finite estimate or state is never accepted: shrink hard. (With a finite, small
+    // estimate the ordinary factor would grow h without bound and never reach the floor.)
+    const double fac = finite ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.1;
     h *= fac;
   }
 }

@@ -144,6 +144,8 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     if (h < min_step_) {
       std::ostringstream msg;
       msg << "Rosenbrock step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
+      // After a rejection err_ holds that attempt's error estimate: the row behind the collapse.
+      note_failure(last_rejected ? &err_ : nullptr, last_rejected ? &ynew_ : nullptr);
       throw IntegrationError(msg.str());
     }
     if (jac_age_ < 0 || jac_age_ >= jac_max_age_) compute_jacobian(sys, t, y);

@@ -42,14 +42,24 @@ class Integrator {
   // A hint for the user about the choice of integrator (e.g. "the problem is stiff:
   // the stiff integrator would be faster"); empty when there is nothing to say.
   virtual std::string advice() const { return ""; }
+  // After step() threw IntegrationError: the state row (particle) behind the last rejected
+  // attempt of that step, i.e. the first row with a non-finite error estimate or new state, else
+  // the row with the largest error estimate. -1 when that step made no attempt (its first
+  // step size was already below the floor).
+  int failed_row() const { return failed_row_; }
 
   double next_step() const { return h_; }
   void set_next_step(double h) { h_ = h; }
   const StepStats& stats() const { return stats_; }
 
  protected:
+  // Sets failed_row() from the last rejected attempt's error estimate and new state (same
+  // shape), or to -1 when there was none: called only when a step gives up, so it costs
+  // nothing on accepted or ordinary rejected steps.
+  void note_failure(const Positions* err, const Positions* y_new);
   double h_ = 1e-3;
   StepStats stats_;
+  int failed_row_ = -1;
 };
 
 // "dopri5": Dormand-Prince 5(4); "rosenbrock": ROS34PW2 Rosenbrock-W (stiff,
