@@ -16,6 +16,7 @@
 // happen (the cells touch within ~2 s) and for the overlaps to come apart (< 0.1 s).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -517,60 +518,106 @@ TEST_CASE("stability: a step that moves a particle more than W/4 even at solver.
   }
 }
 
-// FINDING: the integrators' own stop (step below solver.min_step, which is also how a non-finite
-// state shows: a non-finite estimate is never accepted and cuts the step by 10 until it is below
-// the floor) leaves Simulation::advance_to as the integrator's IntegrationError, "Dormand-Prince
-// step collapsed to ... at t = ...": it names the time but neither the cell nor the force term.
-// Simulation::check_step's own non-finite branch cannot be reached (no integrator accepts a
-// non-finite state). The fix belongs in sim/run/simulation.cpp (catch the integrator's error and
-// pass it through fail(), choosing the cell with the largest or non-finite velocity).
-TEST_CASE("stability: a step collapsing below solver.min_step stops the run, naming time, cell and term "
-          "(known finding: only the time is named)" *
-          doctest::should_fail()) {
+namespace {
+
+// Cell 0 straight and at rest far away, cell 1 the hairpin: a failure must name cell 1.
+Population far_cell_and_hairpin(const ModelParams& m) {
+  const Population h = hairpin(m);
+  Population pop = cells(2, m.cell);
+  put_cell(pop, 0, m.cell, {-40e-6, -40e-6}, 0.0);
+  pop.r.bottomRows(m.cell.N) = h.r;
+  return pop;
+}
+
+// The time in "unstable at t = <time> s: ..." and in the integrator's "... at t = <time> s".
+void check_same_time(const std::string& msg) {
+  const std::string head = "unstable at t = ";
+  const size_t inner = msg.find(" at t = ", head.size());
+  REQUIRE(inner != std::string::npos);
+  const double outer_t = std::stod(msg.substr(head.size())), inner_t = std::stod(msg.substr(inner + 8));
+  CHECK(outer_t == doctest::Approx(inner_t).epsilon(1e-5));
+}
+
+// The term named after "largest force on it: " is one of the model's force terms.
+std::string named_term(const std::string& msg, const ModelParams& m) {
+  const std::string key = "largest force on it: ";
+  const size_t at = msg.find(key);
+  REQUIRE(at != std::string::npos);
+  const std::string term = msg.substr(at + key.size(), msg.find(' ', at + key.size()) - at - key.size());
+  const std::vector<std::string> names = Model(m).term_names();
+  CHECK(std::find(names.begin(), names.end(), term) != names.end());
+  return term;
+}
+
+}  // namespace
+
+// The integrators' own stop (step below solver.min_step, which is also how a non-finite state
+// shows: a non-finite estimate is never accepted and cuts the step by 10 until it is below the
+// floor) goes through Simulation::fail: the cell is the one whose particle had the largest (or a
+// non-finite) error estimate in the last rejected attempt, the term its largest force, and the
+// integrator's own text ("... step collapsed to ... at t = ... s") is kept.
+TEST_CASE("stability: a step collapsing below solver.min_step stops the run, naming time, cell and term") {
   for (const std::string integ : kIntegrators) {
     CAPTURE(integ);
     ModelParams m = base(integ.c_str());
     m.cell.k_a = 1e-13;
     m.solver.atol = 2.5e-14;
     m.solver.initial_step = m.solver.min_step = 1e-3;  // stiff springs need h ~ 1e-4 s
-    const std::string msg = failure_of(m, hairpin(m), 1.0);
+    const std::string msg = failure_of(m, far_cell_and_hairpin(m), 1.0);
     MESSAGE(integ << ": " << msg);
-    CHECK(msg.find("collapsed") != std::string::npos);
+    CHECK(msg.find("step collapsed to") != std::string::npos);
+    CHECK(msg.find("(floor 0.001 s)") != std::string::npos);
     check_names_time_cell_term(msg);
+    CHECK(msg.find(": cell 1 (its particle ") != std::string::npos);  // the hairpin, not the resting cell
+    CHECK(msg.find("has the largest (or a non-finite) error estimate): ") != std::string::npos);
+    check_same_time(msg);
+    named_term(msg, m);
   }
 }
 
-TEST_CASE("stability: a non-finite state stops the run, naming time, cell and term (known finding: only the time "
-          "is named)" *
-          doctest::should_fail()) {
+// A step already below the floor before any attempt (here: restored with a tiny next step) has no
+// error estimate: the cell is then the one with the fastest particle.
+TEST_CASE("stability: a step below the floor before any attempt names the cell with the fastest particle") {
+  for (const std::string integ : kIntegrators) {
+    CAPTURE(integ);
+    ModelParams m = base(integ.c_str());
+    m.cell.k_a = 1e-13;
+    m.solver.initial_step = m.solver.min_step = 1e-3;
+    Simulation sim(m, far_cell_and_hairpin(m), 1, 1);
+    ResumeState rs = sim.resume_state();
+    rs.next_step = 1e-6;
+    sim.restore(rs);
+    std::string msg;
+    try {
+      sim.advance_to(1.0);
+    } catch (const IntegrationError& e) {
+      msg = e.what();
+    }
+    MESSAGE(integ << ": " << msg);
+    check_names_time_cell_term(msg);
+    CHECK(msg.find("unstable at t = 0 s: cell 1 (its particle ") == 0);
+    CHECK(msg.find("has the largest (or a non-finite) velocity): ") != std::string::npos);
+    CHECK(msg.find("step collapsed to 1e-06 s (floor 0.001 s) at t = 0 s") != std::string::npos);
+    CHECK(named_term(msg, m) == "AngularSpring");
+  }
+}
+
+TEST_CASE("stability: a non-finite state stops the run, naming time, cell and term") {
   for (const std::string integ : kIntegrators) {
     CAPTURE(integ);
     const ModelParams m = base(integ.c_str());
-    Population pop = single(m);
-    pop.r(3, 0) = std::numeric_limits<double>::quiet_NaN();
+    Population pop = cells(2, m.cell);
+    put_cell(pop, 0, m.cell, {-40e-6, -40e-6}, 0.0);
+    put_cell(pop, 1, m.cell, {0, 0}, 0.3);
+    pop.r(m.cell.N + 3, 0) = std::numeric_limits<double>::quiet_NaN();
     const std::string msg = failure_of(m, pop, 1.0);
     MESSAGE(integ << ": " << msg);
-    CHECK(!msg.empty());
-    check_names_time_cell_term(msg);
-    CHECK(msg.find("non-finite") != std::string::npos);
-  }
-}
-
-TEST_CASE("stability: the two integrator stops do name the time (what the message has today)") {
-  for (const char* integ : kIntegrators) {
-    CAPTURE(integ);
-    ModelParams m = base(integ);
-    m.cell.k_a = 1e-13;
-    m.solver.atol = 2.5e-14;
-    m.solver.initial_step = m.solver.min_step = 1e-3;
-    const std::string collapse = failure_of(m, hairpin(m), 1.0);
-    CHECK(collapse.find("step collapsed to") != std::string::npos);
-    CHECK(collapse.find("at t = ") != std::string::npos);
-    Population pop = single(base(integ));
-    pop.r(3, 0) = std::numeric_limits<double>::quiet_NaN();
-    const std::string nan = failure_of(base(integ), pop, 1.0);
-    CHECK(nan.find("step collapsed to") != std::string::npos);
-    CHECK(nan.find("at t = 0 s") != std::string::npos);
+    CAPTURE(msg);
+    CHECK(msg.find("unstable at t = 0 s: cell 1 (its particle ") == 0);
+    CHECK(msg.find("step collapsed to") != std::string::npos);
+    CHECK(msg.find("largest force on it: ") != std::string::npos);
+    CHECK(msg.find("(non-finite pN)") != std::string::npos);
+    named_term(msg, m);
   }
 }
 

@@ -95,7 +95,9 @@ std::string Model::dominant_term(const Population& pop, const Positions& r, int 
   for (const auto& t : terms_) {
     Positions F = Positions::Zero(r.rows(), 2);
     t->add(ctx, cell, cell + 1, F);
-    const double f = F.middleRows(static_cast<Eigen::Index>(cell) * pop.N, pop.N).rowwise().norm().maxCoeff();
+    const auto rows = F.middleRows(static_cast<Eigen::Index>(cell) * pop.N, pop.N);
+    if (!rows.allFinite()) return t->name() + " (non-finite pN)";  // the first non-finite term is the culprit
+    const double f = rows.rowwise().norm().maxCoeff();
     if (f > best_f) {
       best_f = f;
       best = t->name() + " (" + std::to_string(f * 1e12) + " pN)";

@@ -26,15 +26,28 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
 
 void Simulation::advance_to(double t_end, const std::function<void(double)>& progress) {
   omp_set_num_threads(threads_);
-  const auto start = std::chrono::steady_clock::now();
-  const double hook_before = hook_wall_;
+  // Wall time without the hook's, counted also when the run stops with an IntegrationError.
+  struct WallClock {
+    Simulation& sim;
+    const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    const double hook_before = sim.hook_wall_;
+    ~WallClock() {
+      sim.wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+                   (sim.hook_wall_ - hook_before);
+    }
+  } clock{*this};
   const double box = params_.domain.periodic ? params_.domain.side : 0.0;
   const double limit = 0.25 * params_.cell.W * (1 + 1e-9);  // rounding margin: a free cell moves exactly W/4 in a maximum step
   // Stop exactly on t_end; a remainder below 1e-9 of a step is not worth a step.
   while (t_end - t_ > 1e-12 * std::max(1.0, std::abs(t_end))) {
     scratch_ = pop_.r;
     const double t0 = t_;
-    const double h = integrator_->step(*this, t_, pop_.r, t_end - t_);
+    double h = 0;
+    try {
+      h = integrator_->step(*this, t_, pop_.r, t_end - t_);
+    } catch (const IntegrationError& e) {
+      fail_in_integrator(e.what());  // t_ and pop_.r are still those at the start of the step
+    }
     const double disp = check_step(scratch_, h);
     if (disp > limit) {
       // A particle moved more than W/4 (the thesis's collision-detection bound behind the
@@ -64,7 +77,6 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
     if (progress) progress(t_);
   }
   t_ = std::max(t_, t_end);
-  wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - (hook_wall_ - hook_before);
 }
 
 double Simulation::check_step(const Positions& before, double h) {
@@ -79,6 +91,33 @@ double Simulation::check_step(const Positions& before, double h) {
     worst = std::max(worst, disp);
   }
   return worst;
+}
+
+void Simulation::fail_in_integrator(const std::string& what) {
+  const int rows = pop_.particles();
+  if (rows == 0) throw IntegrationError(what);  // no cell to name
+  int p = integrator_->failed_row();
+  std::string which = "largest (or a non-finite) error estimate";
+  if (p < 0 || p >= rows) {  // no attempt was made: the particle with the largest (or a non-finite) velocity
+    Positions v;
+    model_.velocity(pop_, pop_.r, v);
+    double largest = -1;
+    for (int q = 0; q < rows; ++q) {
+      const double s = v.row(q).norm();
+      if (!std::isfinite(s)) {
+        p = q;
+        break;
+      }
+      if (s > largest) {
+        largest = s;
+        p = q;
+      }
+    }
+    which = "largest (or a non-finite) velocity";
+  }
+  std::ostringstream why;
+  why << "(its particle " << p % pop_.N << " has the " << which << "): " << what;
+  fail(pop_.r, why.str(), p / pop_.N);
 }
 
 void Simulation::fail(const Positions& before, const std::string& why, int cell) {

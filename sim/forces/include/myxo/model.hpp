@@ -42,7 +42,9 @@ class Model {
   };
   Power power(const Population& pop, const Positions& r);
 
-  // Name of the force term with the largest force on one cell at r (for failure messages).
+  // Name of the force term with the largest force on one cell at r, with that force: "Term (f pN)"
+  // (for failure messages). The first term with a non-finite force on the cell wins: "Term
+  // (non-finite pN)".
   std::string dominant_term(const Population& pop, const Positions& r, int cell);
   // Tangents and normals of the last evaluation.
   const Frames& frames() const { return frames_; }

@@ -80,7 +80,13 @@ class Simulation final : private OdeSystem {
   int block_rows() const override { return pop_.N; }
   // Largest particle displacement of the step; throws on a non-finite state.
   double check_step(const Positions& before, double h);
+  // Throws IntegrationError "unstable at t = ... s: cell <c> <why>; largest force on it: <term>".
+  // cell < 0: the cell that moved most from `before`.
   [[noreturn]] void fail(const Positions& before, const std::string& why, int cell = -1);
+  // The integrator gave up (step below solver.min_step): fail() with the integrator's text, naming
+  // the cell of the particle with the largest error estimate in the last rejected attempt
+  // (Integrator::failed_row; a non-finite estimate first), else with the largest velocity.
+  [[noreturn]] void fail_in_integrator(const std::string& what);
   // Lateral restriction (thesis 3.2) from the forces at the current state; true if any flag changed.
   bool update_restriction();
 
