@@ -77,7 +77,7 @@ void ensure_parent(const std::string& path) {
 }
 
 void print_stats(const Scenario& s, const RunResult& r) {
-  const double sim_min = r.simulated / 60.0;
+  const double sim_min = (r.simulated - r.started) / 60.0;  // this invocation's, like the wall time
   std::printf("%s: %.2f simulated min in %.1f s wall (%.2f s per simulated min); %ld accepted, %ld rejected steps, "
               "%ld rhs evaluations, %ld reversals, %d frames\n",
               s.name.c_str(), sim_min, r.stats.wall_seconds, sim_min > 0 ? r.stats.wall_seconds / sim_min : 0.0,
@@ -94,7 +94,13 @@ RunResult run_with_progress(const Scenario& s, RunOptions opt) {
     bar.update(f.time);
     if (interrupted()) throw Interrupted();
   };
-  RunResult r = run_scenario(s, opt);
+  RunResult r;
+  try {
+    r = run_scenario(s, opt);
+  } catch (...) {
+    bar.finish();  // end the bar's line: the error message gets a line of its own
+    throw;
+  }
   bar.finish();
   return r;
 }
@@ -121,6 +127,10 @@ int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool
     std::fprintf(stderr, "\nmyxo: interrupted; %s holds every finished frame; continue with --resume\n",
                  opt.trajectory.c_str());
     return 130;
+  } catch (const IntegrationError& e) {
+    std::fprintf(stderr, "myxo: error: %s (%s holds every finished frame; %s says \"failed\")\n", e.what(),
+                 opt.trajectory.c_str(), opt.summary.c_str());
+    return 1;
   }
   return 0;
 }
@@ -255,7 +265,10 @@ int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
     std::fflush(stdout);
     if (interrupted()) throw Interrupted();
   });
-  std::printf("wrote %s/table.csv (%zu runs)\n", out_dir.c_str(), rows.size());
+  const auto failed = std::count_if(rows.begin(), rows.end(), [](const SweepRow& r) { return r.status.rfind("failed", 0) == 0; });
+  std::printf("wrote %s/table.csv (%zu runs", out_dir.c_str(), rows.size());
+  if (failed > 0) std::printf(", %ld failed: see the status column; a failed run is not run again until its directory is deleted", static_cast<long>(failed));
+  std::printf(")\n");
   return 0;
 }
 

@@ -32,6 +32,17 @@ expect 0 "wrote" -- "$myxo" movie demo --set output.duration=0.2 --set init.cell
 expect 0 "wrote" -- "$myxo" run demo --set output.duration=0.2 --set init.cells=8 --out "$dir/run"
 expect 0 "wrote" -- "$myxo" render "$dir/run/trajectory.h5" --colouring cluster --frame 0.2 --out "$dir/still.png"
 [ -s "$dir/tiny.mp4" ] && [ -s "$dir/still.png" ] && [ -s "$dir/run/summary.json" ] || { echo "FAIL: outputs missing"; fails=$((fails + 1)); }
+# A run that becomes unstable (20 free rods, k^c = 10 N/m: the step collapses below the 1e-3 s floor at the
+# first contact, t ~ 1.9 s): exit 1 with one line naming time, cell and term; summary "failed" with the
+# message; the trajectory keeps its frames and `myxo analyze` reads it.
+unstable=(run demo --threads 1 --set init.cells=20 --set cell.particles=2 --set cell.k_angular=1e-15
+          --set cell.k_linear=1e-5 --set cell.k_contact=10 --set solver.min_step=1e-3
+          --set output.frame_interval=0.01 --set output.duration=1 --out "$dir/unstable")
+expect 1 "^myxo: error: unstable at t = .* s: cell .*step collapsed.*largest force on it: " -- "$myxo" "${unstable[@]}"
+[ "$("$myxo" "${unstable[@]}" 2>&1 | wc -l)" -eq 1 ] &&
+  grep -q '"status": "failed"' "$dir/unstable/summary.json" && grep -q '"error": "unstable at t = ' "$dir/unstable/summary.json" ||
+  { echo "FAIL: unstable run: not one line, or summary not \"failed\" with the error"; fails=$((fails + 1)); }
+expect 0 "frames analysed" -- "$myxo" analyze "$dir/unstable/trajectory.h5" --no-plots --out "$dir/unstable/analysis"
 # myxo precision: a shipped scene by its subfolder name, shortened; bad options exit 2.
 prec=(precision precision/flailing-rear --set output.duration=0.05 --set output.frame_interval=0.01 --horizon 1
       --integrators dopri5,rosenbrock --atols 2.5e-9 --reference-atol 2.5e-11)
@@ -48,5 +59,5 @@ expect 2 "give a scenario" -- "$myxo" precision --out "$dir/prec-bad"
 rm -f "$dir/prec/precision.png"
 expect 0 "wrote" -- "$myxo" precision --replot "$dir/prec"
 [ -s "$dir/prec/precision.png" ] || { echo "FAIL: replot wrote no PNG"; fails=$((fails + 1)); }
-echo "cli: $((19 - fails)) passed, $fails failed"
+echo "cli: $((22 - fails)) passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
+#include "myxo/analyze.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/pipeline.hpp"
 
@@ -39,6 +42,19 @@ duration = 0.5
 frame_interval = 0.125
 )",
                               "small.toml");
+  return s;
+}
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
+
+// 20 rods (N = 2) that glide freely, with contacts so stiff (k^c = 10 N/m) that the first contact
+// needs steps far below the 1e-3 s floor: Dormand-Prince's step collapses at t = 1.87 s, after
+// the frames at 0, 0.6, 1.2 and 1.8 s.
+Scenario collapsing() {
+  Scenario s = load_scenario(std::string(MYXO_SOURCE_DIR) + "/scenarios/demo.toml");
+  apply_overrides(s, {"threads=1", "init.cells=20", "cell.particles=2", "cell.k_angular=1e-15", "cell.k_linear=1e-5",
+                      "cell.k_contact=10", "solver.min_step=1e-3", "output.frame_interval=0.01",
+                      "output.duration=1"});
   return s;
 }
 
@@ -144,4 +160,75 @@ frame_interval = 0.1
   REQUIRE(q.particles() == 6);
   CHECK(q.r(0, 0) == last.position[0]);
   CHECK(q.r(5, 1) == last.position[11]);
+}
+
+TEST_CASE("a run that becomes unstable: summary \"failed\" with the message, the trajectory readable") {
+  const fs::path dir = scratch("failed");
+  RunOptions o;
+  o.trajectory = (dir / "trajectory.h5").string();
+  o.summary = (dir / "summary.json").string();
+  std::string msg;
+  try {
+    run_scenario(collapsing(), o);
+  } catch (const IntegrationError& e) {
+    msg = e.what();
+  }
+  CAPTURE(msg);
+  REQUIRE(msg.rfind("unstable at t = ", 0) == 0);
+  CHECK(msg.find("step collapsed to") != std::string::npos);
+  CHECK(msg.find(": cell ") != std::string::npos);
+  CHECK(msg.find("largest force on it: ") != std::string::npos);
+  const double t_fail = std::stod(msg.substr(16));
+  CHECK(t_fail > 0.6);  // after some frames
+
+  const nlohmann::json j = read_json(o.summary);
+  CHECK(j["status"] == "failed");
+  CHECK(j["error"] == msg);
+  CHECK(j["timing"]["simulated_s"].get<double>() == doctest::Approx(t_fail).epsilon(1e-5));
+  CHECK(j["timing"]["wall_s"].get<double>() > 0);  // counted although advance_to threw
+  CHECK(j["counts"]["accepted_steps"].get<long>() > 0);
+
+  const TrajectoryReader r(o.trajectory);
+  REQUIRE(r.frames() >= 2);
+  CHECK(r.frames() == j["counts"]["frames"].get<int>());
+  CHECK(r.times().back() <= t_fail);
+  for (double x : r.read(-1).position) CHECK(std::isfinite(x));
+  analysis::AnalyzeOptions ao;  // what `myxo analyze` does
+  ao.out_dir = (dir / "analysis").string();
+  ao.plots = false;
+  fs::create_directories(ao.out_dir);
+  const analysis::AnalyzeSummary a = analysis::analyze_trajectory(o.trajectory, ao);
+  CHECK(a.frames_total == r.frames());
+}
+
+TEST_CASE("wall_s_per_simulated_min after a resume: this invocation's wall time over its simulated time") {
+  const fs::path dir = scratch("rate");
+  const Scenario s = small();  // frames at 0, 7.5, 15, 22.5, 30 s
+  RunOptions o;
+  o.trajectory = (dir / "t.h5").string();
+  o.summary = (dir / "summary.json").string();
+  int seen = 0;
+  o.on_frame = [&](const Frame&, const Simulation&) {
+    if (++seen == 3) throw std::runtime_error("stop");  // after the frame at 15 s
+  };
+  CHECK_THROWS(run_scenario(s, o));
+  const nlohmann::json first = read_json(o.summary)["timing"];
+  CHECK(first["started_at_s"].get<double>() == 0);
+  CHECK(first["simulated_s"].get<double>() == doctest::Approx(15));
+  CHECK(first["wall_s_per_simulated_min"].get<double>() ==
+        doctest::Approx(first["wall_s"].get<double>() / (15.0 / 60)));
+
+  o.on_frame = nullptr;
+  o.resume = true;
+  const RunResult r = run_scenario(s, o);
+  CHECK(r.started == doctest::Approx(15));
+  const nlohmann::json t = read_json(o.summary)["timing"];
+  CHECK(t["resumed"] == true);
+  CHECK(t["started_at_s"].get<double>() == doctest::Approx(15));
+  CHECK(t["simulated_s"].get<double>() == doctest::Approx(30));
+  const double wall = t["wall_s"].get<double>();
+  CHECK(wall > 0);
+  CHECK(wall == doctest::Approx(r.stats.wall_seconds));
+  // 15 simulated s in this invocation, not the run's 30.
+  CHECK(t["wall_s_per_simulated_min"].get<double>() == doctest::Approx(wall / (15.0 / 60)));
 }

@@ -680,5 +680,9 @@ frame_interval = 0.05
     CHECK(f.time == doctest::Approx(3.0 * i));
     for (double x : f.position) CHECK(std::isfinite(x));
   }
-  CHECK(std::filesystem::exists(opt.summary));  // the last frame's summary ("running") stays
+  // The summary says the run failed, and why (the same message).
+  std::ifstream js(opt.summary);
+  const std::string summary((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  CHECK(summary.find("\"status\": \"failed\"") != std::string::npos);
+  CHECK(summary.find("\"error\": \"" + msg + "\"") != std::string::npos);
 }

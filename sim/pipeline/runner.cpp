@@ -57,8 +57,9 @@ void write_text(const std::string& path, const std::string& text) {
 }  // namespace
 
 std::string summary_json(const Scenario& s, const ModelParams& m, const RunResult& r,
-                         const std::vector<std::string>& force_terms, const std::string& status) {
-  const double sim_min = r.simulated / 60.0;
+                         const std::vector<std::string>& force_terms, const std::string& status,
+                         const std::string& error) {
+  const double sim_min = (r.simulated - r.started) / 60.0;  // this invocation's, like wall_s
   nlohmann::json j = {
       {"myxo_version", "0.1.0"},
       {"status", status},
@@ -69,11 +70,12 @@ std::string summary_json(const Scenario& s, const ModelParams& m, const RunResul
       {"counts", {{"accepted_steps", r.stats.accepted}, {"rejected_steps", r.stats.rejected},
                   {"rhs_evaluations", r.stats.rhs_evaluations}, {"reversals", r.stats.reversals},
                   {"frames", r.frames}}},
-      {"timing", {{"simulated_s", r.simulated}, {"wall_s", r.stats.wall_seconds},
+      {"timing", {{"simulated_s", r.simulated}, {"started_at_s", r.started}, {"wall_s", r.stats.wall_seconds},
                   {"wall_s_per_simulated_min", sim_min > 0 ? r.stats.wall_seconds / sim_min : 0.0},
                   {"resumed", r.resumed}}},
       {"integrator_advice", r.advice},
   };
+  if (!error.empty()) j["error"] = error;
   return j.dump(2);
 }
 
@@ -111,6 +113,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
         TrajectoryWriter::append(opt.trajectory, rs.time, make_meta(s, m, sim->population().cells(), pjson)));
     next_frame = ck_frame + 1;
     result.resumed = true;
+    result.started = result.simulated = rs.time;
   } else {
     sim = std::make_unique<Simulation>(m, initial_population(s, m), s.seed, s.threads);
     if (!opt.trajectory.empty())
@@ -127,7 +130,21 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   if (opt.needs.cluster) tracker = std::make_unique<analysis::ClusterTracker>();
   for (long k = next_frame; k <= total; ++k) {
     const double t = frame_time(k);
-    sim->advance_to(t);
+    try {
+      sim->advance_to(t);
+    } catch (const IntegrationError& e) {
+      // Unstable: every finished frame is in the file already (flushed with its checkpoint);
+      // close it, say "failed" in the summary with the message, and let the error go on.
+      try {
+        if (writer) writer->close();
+      } catch (const std::exception&) {  // the frames are flushed already; keep the run's own error
+      }
+      result.stats = sim->stats();
+      result.simulated = sim->time();
+      result.advice = sim->integrator_advice();
+      if (!opt.summary.empty()) write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), "failed", e.what()));
+      throw;
+    }
     sim->sync_point();
     Frame f = sim->frame(opt.needs.velocity, opt.needs.segment_energy);
     if (tracker) f.cluster = tracker->next(f, cluster_options);

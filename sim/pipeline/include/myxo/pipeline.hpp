@@ -36,18 +36,24 @@ struct RunOptions {
 struct RunResult {
   RunStats stats;
   int frames = 0;
-  double simulated = 0;  // s
+  double simulated = 0;  // s, simulated time reached (of the whole run, also after a resume)
+  double started = 0;    // s, simulated time this invocation started from (the checkpoint's on resume, else 0)
   bool resumed = false;
   std::string advice;  // the integrator's note on its choice (e.g. stiffness detected)
 };
 
 // Runs the scenario to output.duration, emitting a frame at t = 0 and every
 // output.frame_interval. Writes the trajectory (flushed after every frame, with
-// a checkpoint so an interrupted run can resume) and the summary.
+// a checkpoint so an interrupted run can resume) and the summary ("running" after
+// every frame, "complete" at the end). A run that becomes unstable closes the
+// trajectory (every finished frame readable), writes the summary with status
+// "failed" and the message under "error", and rethrows the IntegrationError.
 RunResult run_scenario(const Scenario& s, const RunOptions& opt);
 
-// JSON text of the run summary: scenario, SI parameters, counts, timings.
+// JSON text of the run summary: scenario, SI parameters, counts, timings; "error" when not empty.
+// timing.wall_s and wall_s_per_simulated_min are this invocation's (wall_s over simulated_s - started_at_s).
 std::string summary_json(const Scenario& s, const ModelParams& m, const RunResult& r,
-                         const std::vector<std::string>& force_terms, const std::string& status);
+                         const std::vector<std::string>& force_terms, const std::string& status,
+                         const std::string& error = "");
 
 }  // namespace myxo
