@@ -321,3 +321,49 @@ TEST_CASE("a failing run marks its row and the sweep goes on") {
   REQUIRE(table.size() == 3);
   CHECK(table[1].find("failed: ") != std::string::npos);
 }
+
+TEST_CASE("an unstable run is a failed row; a second call reports it from its summary and does not run it again") {
+  Scratch d("unstable");
+  SweepSpec spec;
+  spec.scenario = "demo";
+  // 20 free rods; at k^c = 10 N/m the first contact needs steps below the 1e-3 s floor (t ~ 1.9 s).
+  spec.sets = {"output.duration=0.05", "output.frame_interval=0.01", "init.cells=20", "cell.particles=2",
+               "cell.k_angular=1e-15", "cell.k_linear=1e-5", "solver.min_step=1e-3"};
+  spec.axes = {{"cell.k_contact", {"6e-4", "10.0"}}};
+  spec.seeds = {1};
+  spec.parallel = 1;
+  const std::string out = (d.dir / "out").string();
+  std::vector<SweepRow> rows;
+  CHECK_NOTHROW(rows = run_sweep(spec, out));
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].status == "complete");
+  CAPTURE(rows[1].status);
+  CHECK(rows[1].status.rfind("failed: unstable at t = ", 0) == 0);
+  CHECK(rows[1].status.find("step collapsed") != std::string::npos);
+  CHECK(!rows[1].skipped);
+  CHECK(std::isnan(rows[1].final_alignment));
+  const fs::path failed_dir = rows[1].dir;
+  const nlohmann::json sj = nlohmann::json::parse(std::ifstream(failed_dir / "summary.json"));
+  CHECK(sj["status"] == "failed");
+  CHECK("failed: " + sj["error"].get<std::string>() == rows[1].status);
+  const auto traj_time = fs::last_write_time(failed_dir / "trajectory.h5");
+  const auto summary_time = fs::last_write_time(failed_dir / "summary.json");
+
+  // Resume: both are finished (one complete, one failed); nothing runs again.
+  const std::vector<SweepRow> again = run_sweep(spec, out);
+  CHECK(again[0].skipped);
+  CHECK(again[1].skipped);
+  CHECK(again[1].status == rows[1].status);
+  CHECK(std::isnan(again[1].final_alignment));
+  CHECK(fs::last_write_time(failed_dir / "trajectory.h5") == traj_time);
+  CHECK(fs::last_write_time(failed_dir / "summary.json") == summary_time);
+  const std::vector<std::string> table = lines_of(fs::path(out) / "table.csv");
+  REQUIRE(table.size() == 3);
+  CHECK(table[2].find(",true,failed: unstable at t = ") != std::string::npos);
+
+  // Deleting the run directory runs it again (and it fails the same way).
+  fs::remove_all(failed_dir);
+  const std::vector<SweepRow> third = run_sweep(spec, out);
+  CHECK(!third[1].skipped);
+  CHECK(third[1].status == rows[1].status);
+}

@@ -1,6 +1,7 @@
 // Parameter sweeps: spec -> runs (cartesian product x seeds) -> worker threads running
 // run_scenario + analyze_trajectory -> table.csv and a plot. Resume: a run directory whose
-// summary says "complete" and whose analysis matches the spec's analysis options is re-read.
+// summary says "complete" and whose analysis matches the spec's analysis options is re-read;
+// one whose summary says "failed" (the run became unstable) is reported failed, not run again.
 #include "myxo/sweep.hpp"
 
 #include <algorithm>
@@ -225,15 +226,26 @@ void read_measures(SweepRow& row, const fs::path& dir, const std::string& orient
                                                             : analysis::Orientation::PoleToPole);
 }
 
-bool summary_complete(const fs::path& dir) {
+// summary.json's status ("running", "complete", "failed") and error message; "" when unreadable.
+std::pair<std::string, std::string> summary_status(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::exists(dir / "summary.json", ec)) return false;
+  if (!fs::exists(dir / "summary.json", ec)) return {};
   try {
     const nlohmann::json s = nlohmann::json::parse(read_text(dir / "summary.json"));
-    return s.value("status", "") == "complete";
+    return {s.value("status", ""), s.value("error", "")};
   } catch (const std::exception&) {
-    return false;
+    return {};
   }
+}
+
+std::string failed_status(std::string msg) {
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  return "failed: " + msg;
+}
+
+void mark_failed(SweepRow& r, const std::string& msg) {
+  r.status = failed_status(msg);
+  r.final_alignment = r.mean_alignment = r.mean_speed_over_vb = r.mean_max_cluster_size = r.wall_s = kNaN;
 }
 
 // True when analysis/analysis.json parses and was made with the spec's skip and orientation.
@@ -260,7 +272,8 @@ void run_one(const SweepSpec& spec, Job& job) {
   std::error_code ec;
 
   // What is on disk: a trajectory of this very scenario, complete or with a checkpoint?
-  bool complete = false, resume = false;
+  bool complete = false, resume = false, failed = false;
+  std::string error;
   if (fs::exists(traj, ec)) {
     std::string stored;
     bool checkpoint = false;
@@ -281,14 +294,22 @@ void run_one(const SweepSpec& spec, Job& job) {
       throw std::runtime_error(traj.string() +
                                ": was written by a different scenario (changed base scenario or set?); delete "
                                "the run directory or use another output directory");
-    complete = readable && frames > 0 && summary_complete(dir);
-    resume = readable && !complete && checkpoint && !at_end;
-    if (!complete && !resume) {
+    const auto [status, message] = readable ? summary_status(dir) : std::pair<std::string, std::string>{};
+    complete = frames > 0 && status == "complete";
+    failed = status == "failed";  // unstable: would fail again the same way (same scenario and seed)
+    error = message.empty() ? "summary.json: status \"failed\"" : message;
+    resume = readable && !complete && !failed && checkpoint && !at_end;
+    if (!complete && !failed && !resume) {
       fs::remove(traj, ec);
       fs::remove(dir / "summary.json", ec);
     }
   }
 
+  if (failed) {  // finished with a failure: kept, not run again until its directory is deleted
+    mark_failed(row, error);
+    row.skipped = true;
+    return;
+  }
   if (complete && analysis_current(dir, spec)) {
     read_measures(row, dir, spec.orientation);
     row.skipped = true;
@@ -615,12 +636,8 @@ std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_di
       try {
         run_one(spec, job);
       } catch (const std::exception& e) {
-        std::string msg = e.what();
-        std::replace(msg.begin(), msg.end(), '\n', ' ');
-        SweepRow& r = job.row;
-        r.status = "failed: " + msg;
-        r.skipped = false;
-        r.final_alignment = r.mean_alignment = r.mean_speed_over_vb = r.mean_max_cluster_size = r.wall_s = kNaN;
+        mark_failed(job.row, e.what());
+        job.row.skipped = false;
       }
       std::lock_guard<std::mutex> lock(mu);
       jobs[i].row = job.row;

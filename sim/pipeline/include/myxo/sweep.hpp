@@ -40,7 +40,7 @@ struct SweepRow {
   std::map<std::string, std::string> params;  // axis key -> value (display text, strings unquoted)
   uint64_t seed = 0;
   std::string dir;       // run directory (out_dir/<run name>), "" from expand_sweep without out_dir
-  bool skipped = false;  // true: simulation and analysis were already done; row re-read from disk
+  bool skipped = false;  // true: already done (complete and analysed, or failed); row re-read from disk
   // measures (NaN when unavailable, e.g. failed runs)
   double final_alignment = 0;        // alignment C of the last frame (analysis::alignment)
   double mean_alignment = 0;         // mean C over the analysed frames
@@ -64,6 +64,9 @@ std::vector<SweepRow> expand_sweep(const SweepSpec& spec, const std::string& out
 // out_dir/<first axis>.png (final alignment vs the first axis, one line per combination of the
 // other axes, mean over seeds with min/max error bars; skipped with a note on stderr if gnuplot
 // is missing). An exception in one run marks its row "failed: <message>" and the others go on.
+// A run whose summary.json says "failed" (run_scenario stopped it as unstable) counts as finished
+// with that failure: later calls report it (skipped, "failed: <summary error>") and do not run it
+// again; delete its directory to run it again.
 // on_done is called once per row as it finishes, serialised (never two at once), from a worker
 // thread. Returns the rows in spec order. Throws ScenarioError if check_sweep fails.
 std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_dir,
