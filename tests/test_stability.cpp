@@ -369,11 +369,23 @@ TEST_CASE("stability: an angular spring bent to pi (a hairpin), dopri5") {
 
 // FINDING: rosenbrock on the hairpin stretches a spring by 27% at atol 2.5e-10 and 2.5e-12 alike
 // (dopri5: 4.1%); without contacts too (24%). The angular spring's force flips sign at
-// alpha = +-pi, which is where the hairpin starts: the minmod Jacobian does not help (26.6%),
-// the stages straddle the flip itself.
+// alpha = +-pi, which is exactly where the hairpin starts (atan2 of a zero cross product): the
+// two-sided Jacobian does not help (26.6%), the stages straddle the flip itself. The stretch is
+// not the model's: 1e-3 rad short of pi both integrators give about 4% (next case).
 TEST_CASE("stability: an angular spring bent to pi, rosenbrock (known finding: Jacobian across a jump)" *
           doctest::should_fail()) {
   run_with({"rosenbrock"}, "hairpin", plain, hairpin, 8.0);
+}
+
+TEST_CASE("stability: an angular spring bent to 1e-3 rad short of pi, both integrators") {
+  auto near_pi = [](const ModelParams& m) {  // the hairpin with particle 6 turned by 1e-3 rad about 5
+    Population pop = hairpin(m);
+    const double l0 = m.cell.l0(), e = 1e-3;
+    pop.r.row(6) = pop.r.row(5) + Eigen::RowVector2d(l0 * std::cos(e), l0 * std::sin(e));
+    for (int i = 7; i < m.cell.N; ++i) pop.r.row(i) = pop.r.row(6) + Eigen::RowVector2d(0, (i - 6) * l0);
+    return pop;
+  };
+  run_both("hairpin short of pi", plain, near_pi, 8.0);
 }
 
 TEST_CASE("stability: coincident particles (zero-length springs) separate to the rest length") {
