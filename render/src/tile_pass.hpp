@@ -7,7 +7,7 @@
 // (coverage, colour, darker leading pole, thin outline) and composites the
 // cells in drawing order. llvmpipe shades in 4x4 blocks, so thousands of thin
 // quads pay mostly for partly covered blocks; one quad over the plot has none
-// (docs/RENDER.md "Tiled top view").
+// (docs/RENDER.md "How it draws").
 #include <cstdint>
 #include <vector>
 
