@@ -594,6 +594,20 @@ TEST_CASE("stability: a step collapsing below solver.min_step stops the run, nam
   }
 }
 
+// A last step clipped to the end time may be shorter than solver.min_step: that is no collapse.
+TEST_CASE("stability: a final remainder shorter than solver.min_step is taken, not reported as a collapse") {
+  for (const std::string integ : kIntegrators) {
+    CAPTURE(integ);
+    ModelParams m = base(integ.c_str());
+    m.solver.min_step = 1e-3;
+    Simulation sim(m, single(m), 1, 1);
+    sim.advance_to(1.0);
+    CHECK_NOTHROW(sim.advance_to(1.0 + 2e-4));  // a 0.2 ms remainder, below the 1 ms floor
+    CHECK(sim.time() == doctest::Approx(1.0002).epsilon(1e-12));
+    CHECK(sim.population().r.allFinite());
+  }
+}
+
 // A step already below the floor before any attempt (here: restored with a tiny next step) has no
 // error estimate: the cell is then the one with the fastest particle.
 TEST_CASE("stability: a step below the floor before any attempt names the cell with the fastest particle") {

@@ -61,7 +61,8 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
   double h = std::min({h_, max_step_, h_max});
   bool last_rejected = false;
   for (;;) {
-    if (h < min_step_) {
+    // Below the floor only by error control: a last step clipped to the end time may be shorter.
+    if (h < min_step_ && h < h_max) {
       std::ostringstream msg;
       msg << "Dormand-Prince step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
       // After a rejection ytmp_ holds that attempt's error estimate: the row behind the collapse.
