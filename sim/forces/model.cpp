@@ -11,8 +11,14 @@ Model::Model(const ModelParams& params)
       contacts_(params.contacts) {
   const bool ch3 = p_.rules == Rules::Chapter3;
   const CellParams& c = p_.cell;
-  terms_.push_back(std::make_unique<LinearSpring>(c.k_l, c.l0()));
-  if (c.N >= 3 && c.k_a > 0) terms_.push_back(std::make_unique<AngularSpring>(c.k_a, 0.1 * c.l0()));
+  auto linear = std::make_unique<LinearSpring>(c.k_l, c.l0());
+  linear_ = linear.get();
+  terms_.push_back(std::move(linear));
+  if (c.N >= 3 && c.k_a > 0) {
+    auto angular = std::make_unique<AngularSpring>(c.k_a, 0.1 * c.l0());
+    angular_ = angular.get();
+    terms_.push_back(std::move(angular));
+  }
   if (c.engine == EngineKind::Distributed)
     terms_.push_back(std::make_unique<DistributedEngine>(c.F_e));
   else
@@ -23,12 +29,12 @@ Model::Model(const ModelParams& params)
                                                     same_cell_gap(c.W, c.l0()));
     contact_ = contact.get();
     terms_.push_back(std::move(contact));
-    if (p_.bending_limiter && !ch3 && c.N >= 3)
-      terms_.push_back(std::make_unique<BendingLimiter>(c.k_c, limiter_reach(c.W, c.l0())));
+    if (p_.bending_limiter && !ch3 && c.N >= 3) {
+      auto limiter = std::make_unique<BendingLimiter>(c.k_c, limiter_reach(c.W, c.l0()));
+      limiter_ = limiter.get();
+      terms_.push_back(std::move(limiter));
+    }
   }
-  for (const auto& t : terms_)
-    engine_term_.push_back(dynamic_cast<const DistributedEngine*>(t.get()) != nullptr ||
-                           dynamic_cast<const RearEngine*>(t.get()) != nullptr);
 }
 
 std::vector<std::string> Model::term_names() const {
@@ -124,21 +130,19 @@ void Model::engine_forces(const Population& pop, const Positions& r, Positions& 
   F_engine = Positions::Zero(r.rows(), 2);
   const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
   for (size_t k = 0; k < terms_.size(); ++k)
-    if (engine_term_[k]) terms_[k]->add(ctx, 0, cells, F_engine);
+    if (terms_[k]->engine()) terms_[k]->add(ctx, 0, cells, F_engine);
 }
 
 EnergyTerms Model::potential_energy(const Population& pop, const Positions& r) {
-  const CellParams& c = p_.cell;
   const int cells = pop.cells();
   EnergyTerms e;
-  e.linear = linear_spring_energy(pop, r, c.k_l, c.l0(), 0, cells);
-  if (c.N >= 3 && c.k_a > 0) e.angular = angular_spring_energy(pop, r, c.k_a, 0, cells);
+  e.linear = linear_->energy(pop, r, 0, cells);
+  if (angular_) e.angular = angular_->energy(pop, r, 0, cells);
   if (contact_) {
     const std::vector<double> seg = segment_energy(pop, r);
     for (double x : seg) e.contact += x;  // fixed order: the same sum for any thread count
-    if (p_.bending_limiter && p_.rules != Rules::Chapter3 && c.N >= 3)
-      e.limiter = bending_limiter_energy(pop, r, c.k_c, limiter_reach(c.W, c.l0()), 0, cells);
   }
+  if (limiter_) e.limiter = limiter_->energy(pop, r, 0, cells);
   return e;
 }
 
@@ -161,7 +165,7 @@ Model::Power Model::power(const Population& pop, const Positions& r) {
     Fe_.middleRows(r0, rows).setZero();
     Fc_.middleRows(r0, rows).setZero();
     const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
-    for (size_t k = 0; k < terms_.size(); ++k) terms_[k]->add(ctx, first, last, engine_term_[k] ? Fe_ : Fc_);
+    for (size_t k = 0; k < terms_.size(); ++k) terms_[k]->add(ctx, first, last, terms_[k]->engine() ? Fe_ : Fc_);
     F_.middleRows(r0, rows) = Fe_.middleRows(r0, rows) + Fc_.middleRows(r0, rows);
     drag_.velocity(frames_, F_, first * N, last * N, v_, &pop.restricted);
     std::array<double, 3> s{0, 0, 0};

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "myxo/energy.hpp"
 #include "myxo/params.hpp"
 #include "myxo/population.hpp"
 
@@ -35,6 +36,8 @@ class ForceTerm {
   virtual std::string name() const = 0;
   // Adds the forces on the particles of cells [first, last) to F.
   virtual void add(const ForceContext& ctx, int first, int last, Positions& F) const = 0;
+  // An engine term (F^e of the power balance) rather than a conservative one (F^c = -grad E).
+  virtual bool engine() const { return false; }
 };
 
 // Hooke's law along each spring l_i = r_{i+1} - r_i. The force on particle i
@@ -44,6 +47,10 @@ class LinearSpring final : public ForceTerm {
   LinearSpring(double k_l, double l0) : k_(k_l), l0_(l0) {}
   std::string name() const override { return "LinearSpring"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  // Its potential energy over cells [first, last) (myxo/energy.hpp).
+  double energy(const Population& pop, const Positions& r, int first, int last) const {
+    return linear_spring_energy(pop, r, k_, l0_, first, last);
+  }
  private:
   double k_, l0_;
 };
@@ -55,6 +62,9 @@ class AngularSpring final : public ForceTerm {
   explicit AngularSpring(double k_a, double l_min = 0) : k_(k_a), l_min2_(l_min * l_min) {}
   std::string name() const override { return "AngularSpring"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  double energy(const Population& pop, const Positions& r, int first, int last) const {
+    return angular_spring_energy(pop, r, k_, first, last);
+  }
  private:
   double k_, l_min2_;
 };
@@ -65,6 +75,7 @@ class DistributedEngine final : public ForceTerm {
   explicit DistributedEngine(double F_e) : F_(F_e) {}
   std::string name() const override { return "DistributedEngine"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  bool engine() const override { return true; }
  private:
   double F_;
 };
@@ -75,6 +86,7 @@ class RearEngine final : public ForceTerm {
   explicit RearEngine(double F_e) : F_(F_e) {}
   std::string name() const override { return "RearEngine"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  bool engine() const override { return true; }
  private:
   double F_;
 };
@@ -126,6 +138,9 @@ class BendingLimiter final : public ForceTerm {
   BendingLimiter(double k_c, double reach) : k_(k_c), reach_(reach) {}
   std::string name() const override { return "BendingLimiter"; }
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  double energy(const Population& pop, const Positions& r, int first, int last) const {
+    return bending_limiter_energy(pop, r, k_, reach_, first, last);
+  }
  private:
   double k_, reach_;
 };

@@ -59,10 +59,14 @@ class Model {
 
   ModelParams p_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
-  std::vector<bool> engine_term_;  // per term: the engine (F^e) rather than a conservative term
   AnisotropicDrag drag_;
   bool contacts_;
-  const SegmentContact* contact_ = nullptr;  // owned by terms_
+  // Owned by terms_; nullptr when the scene leaves the term out. potential_energy sums the
+  // energies of the terms that are there.
+  const LinearSpring* linear_ = nullptr;
+  const AngularSpring* angular_ = nullptr;
+  const SegmentContact* contact_ = nullptr;
+  const BendingLimiter* limiter_ = nullptr;
   NeighbourGrid grid_;
   Frames frames_;
   Positions F_;
