@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "cell_shading.hpp"
 
 namespace myxo::render::detail {
 namespace {
@@ -19,7 +22,7 @@ void main() {
 }
 )";
 
-const char* kFragment = R"(#version 330 core
+const char* kFragmentHead = R"(#version 330 core
 uniform samplerBuffer points;
 uniform samplerBuffer colours;
 uniform int N;
@@ -34,7 +37,9 @@ uniform int clip_mode;
 uniform float axis_z;
 flat in ivec4 v_id;
 out vec4 frag;
+)";
 
+const char* kFragmentBody = R"(
 vec2 world_on_plane(vec2 w, float z) {
   vec2 ndc = (w - viewport.xy) / viewport.zw * 2.0 - 1.0;
   vec4 a = invVP * vec4(ndc, -1.0, 1.0), b = invVP * vec4(ndc, 1.0, 1.0);
@@ -77,13 +82,13 @@ void main() {
   float cov = 0.0, cov_here = 0.0;  // drawn by this chunk; of the cell at this pixel
   vec3 c = vec3(0.0);
   if (sqrt(best) - br < 0.5) {
-    float d = length(bq), re = max(br, 0.5);
-    cov_here = clamp(re - d + 0.5, 0.0, 1.0) * (br / re);  // sub-pixel cells fade by width
+    float d = length(bq);
+    cov_here = cell_coverage(d, br);
     if (owned) {
       cov = cov_here;
       c = texelFetch(colours, v_id.y * (N - 1) + seg).rgb;
       vec3 lead = texelFetch(points, base + (v_id.z != 0 ? 0 : N - 1)).xyz;
-      c *= 1.0 - 0.3 * (1.0 - smoothstep(0.9 * lead.z, 1.8 * lead.z, length(p - lead.xy)));
+      c = lead_darkened(c, p, lead);
       if (shaded != 0) {
         float rho = min(d / max(br, 1e-3), 1.0);
         vec3 n = vec3((d > 0.0 ? bq / d : vec2(0.0)) * rho, sqrt(max(1.0 - rho * rho, 0.0)));
@@ -91,8 +96,7 @@ void main() {
         float spec = pow(max(dot(reflect(-light, n), vec3(0.0, 0.0, 1.0)), 0.0), 40.0);
         c = min(c * (0.42 + 0.62 * diff) + vec3(0.25 * spec), vec3(1.0));
       }
-      float band = clamp(d - (br - 1.0) + 0.5, 0.0, 1.0) * clamp((br - 1.5) * 0.5, 0.0, 1.0);
-      c = mix(c, c * 0.55, band);
+      c = outlined(c, d, br);
       if (clip_mode != 0 && outside(world_on_plane(p, axis_z))) cov = cov_here = 0.0;
     } else if (clip_mode != 0 && outside(world_on_plane(p, axis_z))) {
       cov_here = 0.0;
@@ -249,7 +253,8 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
 }
 
 void CapsulePass::create() {
-  prog_ = compile_program("capsule", kVertex, kFragment);
+  const std::string fragment = std::string(kFragmentHead) + kCellShadingGlsl + kFragmentBody;
+  prog_ = compile_program("capsule", kVertex, fragment.c_str());
   glUseProgram(prog_);
   glUniform1i(glGetUniformLocation(prog_, "points"), 0);
   glUniform1i(glGetUniformLocation(prog_, "colours"), 1);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "cell_shading.hpp"
 
 namespace myxo::render::detail {
 namespace {
@@ -11,10 +14,10 @@ void main() {  // one quad over the viewport
 }
 )";
 
-// The per-cell shading is CapsulePass's top-view branch (capsule_pass.cpp);
+// The per-cell shading is CapsulePass's top-view branch (both from cell_shading.hpp);
 // the loop visits a tile's entries, which come grouped by cell image in
 // drawing order, and composites each finished cell over the ones before.
-const char* kFragment = R"(#version 330 core
+const char* kFragmentHead = R"(#version 330 core
 uniform samplerBuffer points;   // per slot 2N texels: x, y, radius px, 1 / |segment|^2
 uniform samplerBuffer colours;
 uniform isamplerBuffer ranges;  // per tile: first entry, count
@@ -24,18 +27,17 @@ uniform int tile;
 uniform int tiles_x;
 uniform ivec2 origin;           // window px of tile (0, 0)
 out vec4 frag;
+)";
 
+const char* kFragmentBody = R"(
 vec4 shade(vec2 p, ivec4 e, int seg, float t, float best, float br) {
   float d = sqrt(best);
   if (d - br >= 0.5) return vec4(0.0);
-  float re = max(br, 0.5);
-  float cov = clamp(re - d + 0.5, 0.0, 1.0) * (br / re);  // sub-pixel cells fade by width
+  float cov = cell_coverage(d, br);
   int st = e.z & 0xffff;  // a coarse segment spans st fine ones: colour of the one at t
   vec3 c = texelFetch(colours, e.w * (N - 1) + seg + min(int(t * float(st)), st - 1)).rgb;
   vec3 lead = texelFetch(points, e.x * 2 * N + ((e.z >> 16) != 0 ? 0 : N - 1)).xyz;
-  c *= 1.0 - 0.3 * (1.0 - smoothstep(0.9 * lead.z, 1.8 * lead.z, length(p - lead.xy)));
-  float band = clamp(d - (br - 1.0) + 0.5, 0.0, 1.0) * clamp((br - 1.5) * 0.5, 0.0, 1.0);
-  c = mix(c, c * 0.55, band);
+  c = outlined(lead_darkened(c, p, lead), d, br);
   return vec4(c * cov, cov);
 }
 
@@ -129,7 +131,8 @@ void bin_segments(const std::vector<float>& points, const std::vector<GpuInstanc
 }
 
 void TilePass::create() {
-  prog_ = compile_program("tiles", kVertex, kFragment);
+  const std::string fragment = std::string(kFragmentHead) + kCellShadingGlsl + kFragmentBody;
+  prog_ = compile_program("tiles", kVertex, fragment.c_str());
   glUseProgram(prog_);
   glUniform1i(glGetUniformLocation(prog_, "points"), 0);
   glUniform1i(glGetUniformLocation(prog_, "colours"), 1);
