@@ -115,6 +115,43 @@ TEST_CASE("linear stiff ODE: rosenbrock error within tolerance-proportional boun
   }
 }
 
+TEST_CASE("rosenbrock steps explicitly exactly while the system calls the state degenerate, then implicitly") {
+  // y' = -y per coordinate; "degenerate" while y(0,0) > 0.9 (up to t = ln(1/0.9) = 0.105 s).
+  struct Decay final : OdeSystem {
+    bool flag = true;
+    long calls = 0;
+    void rhs(double, const Positions& y, Positions& f) override {
+      ++calls;
+      f = -y;
+    }
+    int block_rows() const override { return 1; }
+    bool degenerate(const Positions& y) const override { return flag && y(0, 0) > 0.9; }
+  };
+  for (const bool flag : {true, false}) {
+    CAPTURE(flag);
+    Decay sys;
+    sys.flag = flag;
+    Rosenbrock ros(1e-8, 0.5, 1e-4, 1e-12);
+    Positions y = Positions::Ones(3, 2);
+    double t = 0;
+    while (t < 2.0) {
+      const bool was = sys.degenerate(y);
+      const long before = ros.explicit_steps();
+      ros.step(sys, t, y, 2.0 - t);
+      CHECK((ros.explicit_steps() - before) == (was ? 1 : 0));
+    }
+    CHECK(sys.calls == ros.stats().rhs_evaluations);  // the explicit steps' evaluations are counted
+    CHECK(ros.stats().accepted > ros.explicit_steps());
+    CHECK(std::abs(y(0, 0) - std::exp(-2.0)) < 20 * 1e-8);
+    if (flag) {
+      CHECK(ros.explicit_steps() > 5);  // dopri5 at 1e-8 needs several steps for 0.105 s
+    } else {
+      CHECK(ros.explicit_steps() == 0);
+    }
+    CHECK(ros.max_accepted_error() <= 1.0);
+  }
+}
+
 TEST_CASE("rosenbrock never accepts a step with a non-finite error: it stops with IntegrationError") {
   // f is NaN beyond t = 1: no step may end (or be evaluated) past it and be accepted.
   struct Singular final : OdeSystem {

@@ -3,8 +3,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "myxo/forces.hpp"
+#include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/rng.hpp"
 
@@ -258,4 +260,37 @@ TEST_CASE("internal forces (springs + contacts + limiter) of a dense bent 50-cel
     tau_scale += Eigen::Vector2d(pop.r.row(p)).norm() * Eigen::Vector2d(F.row(p)).norm();
   }
   CHECK(std::abs(tau) <= 1e-12 * tau_scale);
+}
+
+TEST_CASE("Model::degenerate_geometry: a spring shorter than l0/10 or a bend within 0.01 rad of pi, nothing else") {
+  ModelParams m;
+  m.cell.N = 4;
+  const double l0 = m.cell.l0();
+  const Model model(m);
+  // Particles 0, 1, 2 on the x axis; particle 3 at angle `turn` from the +x direction at particle 2.
+  auto shape = [&](double l1, double turn) {
+    Population pop = chain({{0, 0}, {l0, 0}, {l0 + l1, 0}, {l0 + l1 + l0 * std::cos(turn), l0 * std::sin(turn)}});
+    return pop;
+  };
+  auto degenerate = [&](const Population& p) { return model.degenerate_geometry(p, p.r); };
+  CHECK_FALSE(degenerate(shape(l0, 0.0)));              // straight
+  CHECK_FALSE(degenerate(shape(l0, M_PI / 2)));         // a right angle
+  CHECK_FALSE(degenerate(shape(0.11 * l0, 0.0)));       // compressed to 11%
+  CHECK(degenerate(shape(0.09 * l0, 0.0)));             // to 9%
+  CHECK(degenerate(shape(0.0, 0.0)));                   // coincident particles
+  CHECK(degenerate(shape(l0, M_PI)));                   // a hairpin
+  CHECK(degenerate(shape(l0, M_PI - 0.005)));
+  CHECK(degenerate(shape(l0, -M_PI + 0.005)));
+  CHECK_FALSE(degenerate(shape(l0, M_PI - 0.02)));
+  CHECK_FALSE(degenerate(shape(l0, -M_PI + 0.02)));
+  Population two = shape(l0, 0.0);  // the last particle of a cell has no segment to the next cell's first
+  Population pair;
+  pair.resize(2, 4);
+  pair.r.topRows(4) = two.r;
+  pair.r.bottomRows(4) = two.r;
+  pair.r.bottomRows(4).col(0).array() += 3 * l0;  // cell 1 starts on cell 0's end: no spring joins them
+  CHECK_FALSE(degenerate(pair));
+  Population nan = shape(l0, 0.0);
+  nan.r(2, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(degenerate(nan));  // not a shape: the integrators reject non-finite states themselves
 }

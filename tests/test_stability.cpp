@@ -367,13 +367,12 @@ TEST_CASE("stability: an angular spring bent to pi (a hairpin), dopri5") {
   run_with({"dopri5"}, "hairpin", plain, hairpin, 8.0);
 }
 
-// FINDING: rosenbrock on the hairpin stretches a spring by 27% at atol 2.5e-10 and 2.5e-12 alike
-// (dopri5: 4.1%); without contacts too (24%). The angular spring's force flips sign at
-// alpha = +-pi, which is exactly where the hairpin starts (atan2 of a zero cross product): the
-// two-sided Jacobian does not help (26.6%), the stages straddle the flip itself. The stretch is
-// not the model's: 1e-3 rad short of pi both integrators give about 4% (next case).
-TEST_CASE("stability: an angular spring bent to pi, rosenbrock (known finding: Jacobian across a jump)" *
-          doctest::should_fail()) {
+// Rosenbrock on the hairpin stretched a spring by 27% at atol 2.5e-10 and 2.5e-12 alike (dopri5:
+// 4.1%): the angular spring's force flips sign at alpha = +-pi, exactly where the hairpin starts
+// (atan2 of a zero cross product), and the stages straddled the flip; a two-sided Jacobian did
+// not help (26.6%). Within 0.01 rad of pi the shape is degenerate (Model::degenerate_geometry)
+// and rosenbrock steps it explicitly until it has left (docs/NUMERICS.md): 4.1%.
+TEST_CASE("stability: an angular spring bent to pi, rosenbrock (explicit steps while degenerate)") {
   run_with({"rosenbrock"}, "hairpin", plain, hairpin, 8.0);
 }
 
@@ -427,11 +426,11 @@ TEST_CASE("stability: all ten particles of a cell at one point, dopri5") {
   run_with({"dopri5"}, "all particles coincident", plain, collapsed, 8.0, 0.0, true);
 }
 
-// FINDING: rosenbrock keeps that cell collapsed (9 steps over 8 s, shortest spring 2e-8 l0): the
+// Rosenbrock kept that cell collapsed (9 steps over 8 s, shortest spring 2e-8 l0): the
 // zero-length springs' pushes cancel on every inner particle, and the stage equations with the
-// Jacobian of that state suppress the motion of the ends (the N = 2 case, one spring, separates).
-TEST_CASE("stability: all ten particles of a cell at one point, rosenbrock (known finding: stays collapsed)" *
-          doctest::should_fail()) {
+// Jacobian of that state suppressed the motion of the ends. Springs shorter than l0/10 make the
+// shape degenerate, and rosenbrock steps it explicitly until they have grown (docs/NUMERICS.md).
+TEST_CASE("stability: all ten particles of a cell at one point, rosenbrock (explicit steps while degenerate)") {
   auto collapsed = [](const ModelParams& m) { return cells(1, m.cell); };
   run_with({"rosenbrock"}, "all particles coincident", plain, collapsed, 8.0, 0.0, true);
 }
@@ -586,6 +585,9 @@ TEST_CASE("stability: a step collapsing below solver.min_step stops the run, nam
     MESSAGE(integ << ": " << msg);
     CHECK(msg.find("step collapsed to") != std::string::npos);
     CHECK(msg.find("(floor 0.001 s)") != std::string::npos);
+    if (integ == "rosenbrock")  // the hairpin is degenerate: stepped explicitly, and the text says so
+      CHECK(msg.find("Rosenbrock, stepping a degenerate cell shape explicitly: Dormand-Prince step") !=
+            std::string::npos);
     check_names_time_cell_term(msg);
     CHECK(msg.find(": cell 1 (its particle ") != std::string::npos);  // the hairpin, not the resting cell
     CHECK(msg.find("has the largest (or a non-finite) error estimate): ") != std::string::npos);
@@ -650,6 +652,8 @@ TEST_CASE("stability: a non-finite state stops the run, naming time, cell and te
     CHECK(msg.find("step collapsed to") != std::string::npos);
     CHECK(msg.find("largest force on it: ") != std::string::npos);
     CHECK(msg.find("(non-finite pN)") != std::string::npos);
+    if (integ == "rosenbrock")  // a non-finite state is not a degenerate shape: rosenbrock's own stop
+      CHECK(msg.find("): Rosenbrock step collapsed to") != std::string::npos);
     named_term(msg, m);
   }
 }

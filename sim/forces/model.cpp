@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace myxo {
 
@@ -183,6 +184,24 @@ Model::Power Model::power(const Population& pop, const Positions& r) {
     out.conservative += s[2];
   }
   return out;
+}
+
+bool Model::degenerate_geometry(const Population& pop, const Positions& r) const {
+  const int N = pop.N;
+  const double short2 = 0.01 * p_.cell.l0() * p_.cell.l0();  // (l0/10)^2
+  const double c = std::cos(0.01), c2 = c * c;                // a bend within 0.01 rad of pi
+  const Eigen::Index rows = r.rows();
+  for (Eigen::Index a = 0; a + 1 < rows; ++a) {
+    if ((a + 1) % N == 0) continue;  // the last particle of a cell
+    const Eigen::RowVector2d l1 = r.row(a + 1) - r.row(a);
+    const double n1 = l1.squaredNorm();
+    if (n1 < short2) return true;  // (a non-finite state is not degenerate: the integrator rejects it)
+    if ((a + 2) % N == 0) continue;    // no second segment in this cell
+    const Eigen::RowVector2d l2 = r.row(a + 2) - r.row(a + 1);
+    const double dot = l1.dot(l2);
+    if (dot < 0 && dot * dot > c2 * n1 * l2.squaredNorm()) return true;
+  }
+  return false;
 }
 
 }  // namespace myxo

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 namespace myxo {
 
@@ -56,8 +57,37 @@ const Tableau& tableau() {
 }  // namespace
 
 Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age)
-    : atol_(atol), max_step_(max_step), min_step_(min_step), jac_max_age_(std::max(1, jacobian_max_age)) {
+    : atol_(atol),
+      max_step_(max_step),
+      min_step_(min_step),
+      jac_max_age_(std::max(1, jacobian_max_age)),
+      explicit_(atol, max_step, initial_step, min_step) {
   h_ = std::min(initial_step, max_step);
+}
+
+double Rosenbrock::explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max) {
+  if (!was_explicit_) explicit_.set_next_step(std::min(h_, max_step_));
+  was_explicit_ = true;
+  const StepStats before = explicit_.stats();
+  const auto count = [&] {
+    const StepStats& now = explicit_.stats();
+    stats_.accepted += now.accepted - before.accepted;
+    stats_.rejected += now.rejected - before.rejected;
+    stats_.rhs_evaluations += now.rhs_evaluations - before.rhs_evaluations;
+  };
+  try {
+    const double h = explicit_.step(sys, t, y, h_max);
+    count();
+    ++stats_.explicit_steps;
+    max_accepted_err_ = std::max(max_accepted_err_, explicit_.max_accepted_error());
+    h_ = explicit_.next_step();  // the implicit steps resume from here (and grow 5x per step)
+    jac_age_ = -1;               // the Jacobian belonged to the state before
+    return h;
+  } catch (const IntegrationError& e) {
+    count();
+    failed_row_ = explicit_.failed_row();
+    throw IntegrationError(std::string("Rosenbrock, stepping a degenerate cell shape explicitly: ") + e.what());
+  }
 }
 
 void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) {
@@ -147,6 +177,8 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
   for (Positions* p : {&f0_, &ytmp_, &ftmp_, &fback_, &ynew_, &err_, &u_[0], &u_[1], &u_[2], &u_[3]})
     if (p->rows() != rows) p->resize(rows, 2);
   if (J_.cols() != y.size()) jac_age_ = -1;
+  if (sys.degenerate(y)) return explicit_step(sys, t, y, h_max);
+  was_explicit_ = false;
 
   sys.rhs(t, y, f0_);  // stage 1; reused by the Jacobian and by retries after a rejection
   ++stats_.rhs_evaluations;

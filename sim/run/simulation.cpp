@@ -170,6 +170,7 @@ RunStats Simulation::stats() const {
   s.accepted = integrator_->stats().accepted;
   s.rejected = integrator_->stats().rejected;
   s.rhs_evaluations = integrator_->stats().rhs_evaluations;
+  s.explicit_steps = integrator_->stats().explicit_steps;
   s.reversals = reversal_count_;
   s.wall_seconds = wall_;
   s.hook_seconds = hook_wall_;

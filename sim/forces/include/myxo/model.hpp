@@ -46,6 +46,11 @@ class Model {
   // (for failure messages). The first term with a non-finite force on the cell wins: "Term
   // (non-finite pN)".
   std::string dominant_term(const Population& pop, const Positions& r, int cell);
+  // A degenerate cell shape at r, where the force laws are not differentiable: a spring shorter
+  // than l0/10 (its direction is undefined at zero length, and the angular forces' lever arm is
+  // clamped there, D24) or two consecutive segments within 0.01 rad of pointing opposite ways
+  // (the angular spring's force flips sign at alpha = +-pi). Never met at the thesis's strains.
+  bool degenerate_geometry(const Population& pop, const Positions& r) const;
   // Tangents and normals of the last evaluation.
   const Frames& frames() const { return frames_; }
 

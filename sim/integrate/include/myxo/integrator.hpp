@@ -19,10 +19,16 @@ class OdeSystem {
   // block diagonal with blocks of block_rows() rows (x and y of each row).
   // 0: no structure known.
   virtual int block_rows() const { return 0; }
+  // True where y lies on or next to a point at which rhs is not differentiable because the
+  // geometry is degenerate (the myxo model: a spring shorter than l0/10, a bend within 0.01 rad
+  // of pi): there a Jacobian describes one side of a jump, and the stiff integrator steps
+  // explicitly instead (docs/NUMERICS.md). Ordinary states answer false.
+  virtual bool degenerate(const Positions& /*y*/) const { return false; }
 };
 
 struct StepStats {
   long accepted = 0, rejected = 0, rhs_evaluations = 0;
+  long explicit_steps = 0;  // of the accepted: taken explicitly by rosenbrock in degenerate states
 };
 
 // Thrown when the integrator cannot continue (step below the floor, non-finite state).

@@ -16,10 +16,17 @@
 // (absolute, m), step at most max_step. A step with a non-finite error estimate
 // or state is never accepted. The system is treated as autonomous (the time
 // argument is passed to rhs but df/dt is neglected): true for the myxo model.
+//
+// Degenerate states (OdeSystem::degenerate: a zero-length spring, a bend of pi) are
+// stepped with the embedded Dormand-Prince instead, with the same tolerance and step
+// limits, until the state leaves them: the force is not differentiable there, and a
+// Jacobian of one side of the jump kept a collapsed cell collapsed and stretched a
+// hairpin's spring by 27% (docs/NUMERICS.md). Those steps count in stats().
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <vector>
 
+#include "myxo/dopri5.hpp"
 #include "myxo/integrator.hpp"
 
 namespace myxo {
@@ -43,11 +50,14 @@ class Rosenbrock final : public Integrator {
   long factorizations() const { return factorizations_; }
   // Largest scaled error estimate (err/atol) of any accepted step: always finite and <= 1.
   double max_accepted_error() const { return max_accepted_err_; }
+  // Accepted steps taken explicitly because the state was degenerate.
+  long explicit_steps() const { return stats_.explicit_steps; }
 
  private:
   void compute_jacobian(OdeSystem& sys, double t, const Positions& y);
   void factorize(double h);
   void solve_in_place(Positions& r);  // r <- (I/(h gamma) - J)^{-1} r, block by block
+  double explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max);
 
   double atol_, max_step_, min_step_;
   int jac_max_age_;
@@ -55,6 +65,8 @@ class Rosenbrock final : public Integrator {
   double h_factored_ = 0; // step the LU factors belong to (0: none)
   long jac_evals_ = 0, factorizations_ = 0;
   double max_accepted_err_ = 0;
+  Dopri5 explicit_;       // for degenerate states
+  bool was_explicit_ = false;
 
   int nb_ = 0;       // block size (coordinates)
   int blocks_ = 0;

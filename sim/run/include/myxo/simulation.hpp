@@ -20,6 +20,7 @@ namespace myxo {
 
 struct RunStats {
   long accepted = 0, rejected = 0, rhs_evaluations = 0, reversals = 0;
+  long explicit_steps = 0;  // rosenbrock: accepted steps taken explicitly (degenerate cell shapes)
   double wall_seconds = 0;  // time spent in advance_to, without the step hook's
   double hook_seconds = 0;  // wall time spent in the step hook
 };
@@ -78,6 +79,7 @@ class Simulation final : private OdeSystem {
  private:
   void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
   int block_rows() const override { return pop_.N; }
+  bool degenerate(const Positions& y) const override { return model_.degenerate_geometry(pop_, y); }
   // Largest particle displacement of the step; throws on a non-finite state.
   double check_step(const Positions& before, double h);
   // Throws IntegrationError "unstable at t = ... s: cell <c> <why>; largest force on it: <term>".
