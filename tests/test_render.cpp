@@ -100,6 +100,39 @@ TEST_CASE("render: perspective view draws a cell crossing the periodic edge on b
   CHECK(bluish(pix(1.0, 10.0)));   // ... and its periodic image on the left edge
   CHECK_FALSE(bluish(pix(3.5, 10.0)));
   CHECK_FALSE(bluish(pix(20.0, 3.0)));
+  CHECK_FALSE(bluish(pix(30.5, 10.0)));  // the cell's part beyond the box is cut off ...
+  CHECK_FALSE(bluish(pix(-0.5, 10.0)));  // ... and so is its image's
+}
+
+// The 3D views' cells are composited on the CPU, rows shared between threads: each pixel is
+// written by one thread, in the chunks' order, so the thread count cannot change the image.
+TEST_CASE("render: perspective and front images do not depend on the compositing thread count") {
+  const Frame f = testing::random_scene(1500, 10, 7);
+  for (View v : {View::Perspective, View::Front}) {
+    CAPTURE(to_string(v));
+    cv::Mat first;
+    for (int threads : {1, 2, 5}) {
+      RenderOptions o = small(Colouring::Speed, v);
+      o.width = 640;
+      o.height = 360;
+      o.threads = threads;
+      Renderer r(o);
+      const cv::Mat img = r.draw(f).clone();
+      if (first.empty()) {
+        first = img;
+        RenderOptions none = o;
+        Frame empty = f;
+        empty.position.clear();
+        empty.velocity.clear();
+        empty.direction.clear();
+        Renderer re(none);
+        CHECK(cv::norm(img, re.draw(empty), cv::NORM_L1) > 1e5);  // the cells are drawn
+      } else {
+        CAPTURE(threads);
+        CHECK(cv::norm(first, img, cv::NORM_INF) == 0);
+      }
+    }
+  }
 }
 
 TEST_CASE("render: a title too long for the frame is shrunk and cut, never drawn past the edge") {

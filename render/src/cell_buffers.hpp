@@ -17,7 +17,7 @@ struct Instance {       // one drawn copy of a cell (the cell or a periodic imag
   int32_t lead;         // 1: particle 0 leads, 0: particle N-1 leads
 };
 
-struct GpuInstance {    // what the capsule pass draws: one oriented quad per chunk of segments
+struct GpuInstance {    // one chunk of segments with the oriented quad fitted around it
   float corner_px[2];   // window-pixel quad corner (GL, y up)
   float edges_px[4];    // the quad's two edge vectors: corner + a e1 + b e2, a, b in [0, 1]
   int32_t index;        // instance index into the point buffer (2N texels each)

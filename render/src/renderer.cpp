@@ -2,11 +2,13 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
 #include "camera.hpp"
-#include "capsule_pass.hpp"
+#include "capsule_geometry.hpp"
+#include "capsule_raster.hpp"
 #include "cell_buffers.hpp"
 #include "colour_bar.hpp"
 #include "colour_maps.hpp"
@@ -44,7 +46,6 @@ struct Renderer::Impl {
   OsmesaContext ctx;
   Text text;
   CellBuffers cells;
-  CapsulePass capsules;
   TilePass tiles;
   TileBins bins;
   FloorPass floor_pass;
@@ -52,6 +53,7 @@ struct Renderer::Impl {
   std::vector<float> points;
   std::vector<GpuInstance> gpu_instances;
   int samples = 1;
+  int threads = 1;
   cv::Mat out;
   SceneData scene;
   Camera last_cam;
@@ -59,8 +61,8 @@ struct Renderer::Impl {
 
   explicit Impl(const RenderOptions& o) : opt(o), ctx(o.width, o.height) {
     cells.create();
-    capsules.create();
     tiles.create();
+    threads = opt.threads > 0 ? opt.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     floor_pass.create();
     GLint max_samples = 1;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
@@ -82,7 +84,6 @@ struct Renderer::Impl {
   ~Impl() {
     ctx.make_current();
     cells.destroy();
-    capsules.destroy();
     tiles.destroy();
     floor_pass.destroy();
     if (fbo) glDeleteFramebuffers(1, &fbo);
@@ -186,7 +187,7 @@ struct Renderer::Impl {
       cp.clip_mode = opt.view == View::Front ? 2 : opt.view == View::Perspective ? 1 : 0;  // top: scissor
     }
     project_cells(scene.positions, scene.instances, cp, points, gpu_instances);
-    cells.upload(points, scene.colours, gpu_instances);
+    if (opt.view == View::Top) cells.upload(points, scene.colours, gpu_instances);  // 3D: composited on the CPU
 
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, W, H);
@@ -221,7 +222,6 @@ struct Renderer::Impl {
       float box[4] = {0, 0, 0, 0};
       if (f.periodic) std::copy(cp.clip, cp.clip + 4, box);
       floor_pass.draw(cam, floor, box);
-      capsules.draw(cells, cp);
     } else {  // front: substrate as a band below z = 0
       Eigen::Vector4f z0 = cam.view_proj * Eigen::Vector4f(static_cast<float>(scene.bounds.cx()),
                                                            static_cast<float>(scene.bounds.cy()), 0, 1);
@@ -229,8 +229,6 @@ struct Renderer::Impl {
       scissor(vp[0], vp[1], vp[0] + vp[2], y0);
       glClearColor(0.84f, 0.84f, 0.83f, 1);
       glClear(GL_COLOR_BUFFER_BIT);
-      scissor(vp[0], vp[1], vp[0] + vp[2], vp[1] + vp[3]);
-      capsules.draw(cells, cp);
     }
     glDisable(GL_SCISSOR_TEST);
     if (fbo) {
@@ -241,6 +239,8 @@ struct Renderer::Impl {
     }
     glFinish();
     check_gl("draw");
+    if (opt.view != View::Top)  // cells over the substrate, in the OSMesa buffer (after the MSAA resolve)
+      composite_capsules(points, gpu_instances, scene.colours, cp, ctx.rgba(), W, H, threads);
     cv::Mat rgba(H, W, CV_8UC4, ctx.rgba());
     cv::cvtColor(rgba, out, cv::COLOR_RGBA2BGR);
     if (opt.furniture) furniture(f, L, cam, scene.scale);

@@ -14,7 +14,7 @@ void main() {  // one quad over the viewport
 }
 )";
 
-// The per-cell shading is CapsulePass's top-view branch (both from cell_shading.hpp);
+// The per-cell shading is the 3D views' (capsule_raster) without tube lighting (cell_shading.hpp);
 // the loop visits a tile's entries, which come grouped by cell image in
 // drawing order, and composites each finished cell over the ones before.
 const char* kFragmentHead = R"(#version 330 core

@@ -3,8 +3,8 @@
 // segment (the same points and quads project_cells makes) into the screen
 // tiles its padded bounding box touches; one quad over the plot then runs a
 // fragment shader that takes, per pixel, the distance to the segments of its
-// tile only, finds each cell's nearest segment, shades it as CapsulePass does
-// (coverage, colour, darker leading pole, thin outline) and composites the
+// tile only, finds each cell's nearest segment, shades it (cell_shading.hpp:
+// coverage, colour, darker leading pole, thin outline) and composites the
 // cells in drawing order. llvmpipe shades in 4x4 blocks, so thousands of thin
 // quads pay mostly for partly covered blocks; one quad over the plot has none
 // (docs/RENDER.md "How it draws").

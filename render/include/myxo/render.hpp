@@ -34,6 +34,8 @@ struct RenderOptions {
   double strain_max_J = 0;
   bool furniture = true;           // time stamp, scale bar, colour bar, title
   double extent_m = 0;             // open domain: fixed view side (0 = fit)
+  int threads = 0;                 // CPU threads compositing the perspective and front views' cells
+                                   // (0 = all cores); the image does not depend on it
 };
 
 // Which optional Frame fields a colouring needs.

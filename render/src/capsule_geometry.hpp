@@ -1,13 +1,11 @@
 #pragma once
 // Cells in window-pixel space: the CPU projects each cell's particles (axis at
-// height W/2) and its drop-shadow points to pixels (project_cells, used by
-// every view). The perspective and front views then draw one instanced quad
-// per chunk of segments (CapsulePass; the top view uses tile_pass): the
-// fragment shader takes the distance to the chunk's projected segments
-// (capsule SDF), giving antialiased coverage for free, a thin outline, a
-// darker leading pole, tube shading (impostor normal) and, in perspective, a
-// soft shadow on the substrate. Instances come sorted far-to-near (painter's
-// order), so no depth buffer is needed.
+// height W/2) and its drop-shadow points to pixels, and cuts every drawn copy
+// into chunks of consecutive segments, each with an oriented quad fitted around
+// it (project_cells, used by every view). The top view bins the chunks into
+// tiles for its shader (tile_pass); the perspective and front views composite
+// them on the CPU (capsule_raster). Instances come sorted far-to-near in the
+// 3D views (painter's order), so no depth buffer is needed.
 #include <Eigen/Dense>
 #include <vector>
 
@@ -35,15 +33,5 @@ Eigen::Vector3f light_direction();
 // instance) and quads. Instances with a particle behind the camera are dropped.
 void project_cells(const std::vector<float>& positions_um, const std::vector<Instance>& instances,
                    const CapsuleParams& p, std::vector<float>& points, std::vector<GpuInstance>& out);
-
-class CapsulePass {
- public:
-  void create();
-  void destroy();
-  void draw(const CellBuffers& cells, const CapsuleParams& p) const;
-
- private:
-  GLuint prog_ = 0;
-};
 
 }  // namespace myxo::render::detail
