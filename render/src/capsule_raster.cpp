@@ -12,7 +12,7 @@ namespace {
 
 constexpr int kTile = 4;   // culling granularity (px)
 constexpr int kBand = 16;  // rows per band; bands go to the threads in turn
-constexpr float kTileReach = 2.8285f;  // centre to corner of a tile
+constexpr float kTileReach = 2.1214f;  // a tile's centre to its farthest pixel centre: 1.5 sqrt(2)
 
 // Squared distance from (px, py) to the polyline through points lo, lo + st, ..., hi + 1
 // (texels of x, y, radius, 1/|segment|^2).
