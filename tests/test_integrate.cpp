@@ -152,6 +152,55 @@ TEST_CASE("rosenbrock steps explicitly exactly while the system calls the state 
   }
 }
 
+TEST_CASE("rosenbrock: a second degenerate stretch after implicit steps starts its explicit steps afresh") {
+  // Degenerate while y(0,0) is in (0.9, 1] or in (0.5, 0.6]: explicit, implicit, explicit, implicit.
+  // The embedded Dormand-Prince reuses its last derivative (first same as last); from the first
+  // stretch that would be f at y = 0.9, not at 0.6.
+  struct TwoStretches final : OdeSystem {
+    long calls = 0;
+    void rhs(double, const Positions& y, Positions& f) override {
+      ++calls;
+      f = -y;
+    }
+    int block_rows() const override { return 1; }
+    bool degenerate(const Positions& y) const override {
+      return (y(0, 0) > 0.9) || (y(0, 0) > 0.5 && y(0, 0) <= 0.6);
+    }
+  } sys;
+  Rosenbrock ros(1e-8, 0.5, 1e-4, 1e-12);
+  Positions y = Positions::Ones(2, 2);
+  double t = 0;
+  long explicit_in_second = 0;
+  while (t < 1.5) {
+    const bool second = y(0, 0) > 0.5 && y(0, 0) <= 0.6;
+    const long before = ros.explicit_steps();
+    ros.step(sys, t, y, 1.5 - t);
+    if (second) explicit_in_second += ros.explicit_steps() - before;
+  }
+  CHECK(explicit_in_second > 0);
+  CHECK(std::abs(y(0, 0) - std::exp(-1.5)) < 2 * 1e-8);  // 2.7e-9; with the stale derivative 2.7e-7
+  CHECK(sys.calls == ros.stats().rhs_evaluations);
+}
+
+TEST_CASE("rosenbrock: reset() (an event changed the right-hand side) also resets the explicit steps") {
+  // Always degenerate; y' = -k y with k switched from 1 to 3 at t = 0.5 by an "event".
+  struct Switched final : OdeSystem {
+    double k = 1;
+    void rhs(double, const Positions& y, Positions& f) override { f = -k * y; }
+    int block_rows() const override { return 1; }
+    bool degenerate(const Positions&) const override { return true; }
+  } sys;
+  Rosenbrock ros(1e-8, 0.5, 1e-4, 1e-12);
+  Positions y = Positions::Ones(2, 2);
+  double t = 0;
+  while (t < 0.5) ros.step(sys, t, y, 0.5 - t);
+  sys.k = 3;
+  ros.reset();
+  while (t < 1.0) ros.step(sys, t, y, 1.0 - t);
+  CHECK(ros.explicit_steps() == ros.stats().accepted);
+  CHECK(std::abs(y(0, 0) - std::exp(-0.5 - 3 * 0.5)) < 2 * 1e-8);
+}
+
 TEST_CASE("rosenbrock never accepts a step with a non-finite error: it stops with IntegrationError") {
   // f is NaN beyond t = 1: no step may end (or be evaluated) past it and be accepted.
   struct Singular final : OdeSystem {

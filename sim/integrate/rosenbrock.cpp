@@ -66,7 +66,10 @@ Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double
 }
 
 double Rosenbrock::explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max) {
-  if (!was_explicit_) explicit_.set_next_step(std::min(h_, max_step_));
+  if (!was_explicit_) {  // its last derivative (first same as last) belongs to an older state
+    explicit_.reset();
+    explicit_.set_next_step(std::min(h_, max_step_));
+  }
   was_explicit_ = true;
   const StepStats before = explicit_.stats();
   const auto count = [&] {

@@ -42,7 +42,8 @@ class Rosenbrock final : public Integrator {
   double step(OdeSystem& sys, double& t, Positions& y, double h_max) override;
   // The Jacobian is kept (a W-method needs only an approximation): events change
   // the model's derivative only weakly (an engine reversal flips a 2e-5 N/m term).
-  void reset() override {}
+  // The explicit steps' cached derivative is dropped.
+  void reset() override { explicit_.reset(); }
   // Discards the Jacobian: the next step recomputes it.
   void invalidate_jacobian() { jac_age_ = -1; }
 
