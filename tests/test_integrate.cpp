@@ -199,6 +199,13 @@ TEST_CASE("rosenbrock: reset() (an event changed the right-hand side) also reset
   while (t < 1.0) ros.step(sys, t, y, 1.0 - t);
   CHECK(ros.explicit_steps() == ros.stats().accepted);
   CHECK(std::abs(y(0, 0) - std::exp(-0.5 - 3 * 0.5)) < 2 * 1e-8);
+  // set_next_step() reaches the explicit steps (the driver retries a step that moved a particle
+  // beyond W/4 with a shorter one; ignoring it looped forever on a collapsed N = 2 rod).
+  const double before = t;
+  ros.set_next_step(1e-5);
+  const double h = ros.step(sys, t, y, 1.0);
+  CHECK(h <= 1e-5);
+  CHECK(t == doctest::Approx(before + h));
 }
 
 TEST_CASE("rosenbrock never accepts a step with a non-finite error: it stops with IntegrationError") {

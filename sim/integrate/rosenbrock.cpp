@@ -66,11 +66,11 @@ Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double
 }
 
 double Rosenbrock::explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max) {
-  if (!was_explicit_) {  // its last derivative (first same as last) belongs to an older state
-    explicit_.reset();
-    explicit_.set_next_step(std::min(h_, max_step_));
-  }
+  if (!was_explicit_) explicit_.reset();  // its last derivative (first same as last) is of an older state
   was_explicit_ = true;
+  // h_ is the step proposal: the last explicit step's, or what set_next_step() asked for (the
+  // driver's shorter retry after a move beyond W/4, a restore).
+  explicit_.set_next_step(std::min(h_, max_step_));
   const StepStats before = explicit_.stats();
   const auto count = [&] {
     const StepStats& now = explicit_.stats();
