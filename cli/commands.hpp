@@ -13,7 +13,7 @@ struct ScenarioArgs {
 struct RenderArgs {
   std::string colouring;  // "" : the scenario's
   std::string view = "top";
-  int samples = 4;
+  int samples = 1;
   bool no_furniture = false;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Substrate for the 3D views: the plane z = 0 with a 10 um grid; inside the
-// periodic box lighter than outside.
+// periodic box lighter than outside. Its outer edge, the box's edge and the grid
+// lines are antialiased in the shader (no multisampling needed).
 #include "camera.hpp"
 #include "gl_util.hpp"
 

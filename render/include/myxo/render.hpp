@@ -26,8 +26,8 @@ struct RenderOptions {
   int width = 1280, height = 720;
   Colouring colouring = Colouring::Plain;
   View view = View::Top;
-  int samples = 4;                 // MSAA samples (1 = none; capped at 4); perspective and front only:
-                                   // the top view antialiases in its shader
+  int samples = 1;                 // MSAA samples (1 = none; capped at 4); perspective and front only.
+                                   // Every edge is antialiased without them (docs/RENDER.md)
   std::string title;               // optional title line
   double speed_max_um_min = 8.0;   // colour bar range for speed (0..max)
   double strain_min_J = 0;         // strain colour range; 0,0 = from each frame
