@@ -53,7 +53,11 @@ render::RenderOptions render_options(const Scenario& s, const RenderArgs& r) {
   o.width = s.output.width;
   o.height = s.output.height;
   o.colouring = render::parse_colouring(r.colouring.empty() ? s.output.colouring : r.colouring);
-  o.view = render::parse_view(r.view);
+  o.view = render::parse_view(r.view.empty() ? s.output.view : r.view);
+  o.camera_x_m = s.output.camera_x;
+  o.camera_y_m = s.output.camera_y;
+  o.camera_extent_m = s.output.camera_extent;
+  o.camera_elevation_rad = s.output.camera_elevation;
   o.samples = r.samples;
   o.title = s.output.title;
   o.furniture = !r.no_furniture;

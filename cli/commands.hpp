@@ -12,7 +12,7 @@ struct ScenarioArgs {
 
 struct RenderArgs {
   std::string colouring;  // "" : the scenario's
-  std::string view = "top";
+  std::string view;  // "": the scenario's output.view
   int samples = 1;
   bool no_furniture = false;
 };

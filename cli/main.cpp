@@ -16,7 +16,7 @@ void add_scenario_args(CLI::App* cmd, myxo::cli::ScenarioArgs& a) {
 
 void add_render_args(CLI::App* cmd, myxo::cli::RenderArgs& r) {
   cmd->add_option("--colouring", r.colouring, "plain | speed | strain | cluster | orientation (default: the scenario's)");
-  cmd->add_option("--view", r.view, "top | perspective | front")->capture_default_str();
+  cmd->add_option("--view", r.view, "top | perspective | front (default: the scenario's output.view)");
   cmd->add_option("--samples", r.samples, "multisample antialiasing samples (1-4; perspective and front views; every edge is antialiased in the shaders already, so more only costs time)")->capture_default_str();
   cmd->add_flag("--no-furniture", r.no_furniture, "no time stamp, scale bar, colour bar or title");
 }

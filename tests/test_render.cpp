@@ -104,6 +104,40 @@ TEST_CASE("render: perspective view draws a cell crossing the periodic edge on b
   CHECK_FALSE(bluish(pix(-0.5, 10.0)));  // ... and so is its image's
 }
 
+TEST_CASE("render: the camera can be placed by hand (centre, extent, perspective elevation)") {
+  const Frame f = testing::three_cells();
+  RenderOptions o = small(Colouring::Plain, View::Top);
+  o.camera_x_m = 8.25 * um;  // cell 0's middle
+  o.camera_y_m = 6.0 * um;
+  o.camera_extent_m = 6.0 * um;
+  Renderer r(o);
+  const cv::Mat img = r.draw(f).clone();
+  const cv::Point2d mid = r.world_to_pixel(8.25 * um, 6.0 * um);
+  CHECK(mid.x == doctest::Approx(160).epsilon(1e-3));
+  CHECK(mid.y == doctest::Approx(120).epsilon(1e-3));
+  CHECK(r.world_to_pixel(11.25 * um, 6.0 * um).y == doctest::Approx(120).epsilon(1e-3));
+  // 6 um fill the 240 px height (the narrower side): 40 px per um
+  CHECK(r.world_to_pixel(8.25 * um, 9.0 * um).y == doctest::Approx(0).epsilon(1e-3));
+  CHECK_FALSE(is_white(at(r, img, 8.25, 6.0)));  // the cell fills the centre
+  CHECK(r.world_to_pixel(15 * um, 12 * um).x > 320);  // cell 1 is outside the image
+  Renderer whole(small(Colouring::Plain, View::Top));
+  CHECK(cv::norm(img, whole.draw(f), cv::NORM_L1) > 1e5);
+
+  RenderOptions p = small(Colouring::Plain, View::Perspective);
+  Renderer low(p);
+  p.camera_elevation_rad = 80 * M_PI / 180;
+  Renderer high(p);
+  const cv::Mat a = low.draw(f).clone(), b = high.draw(f).clone();
+  // Both look at the box's centre; from higher up the box's near and far edges come closer in size.
+  CHECK(low.world_to_pixel(15 * um, 10 * um).x == doctest::Approx(160).epsilon(1e-2));
+  CHECK(high.world_to_pixel(15 * um, 10 * um).x == doctest::Approx(160).epsilon(1e-2));
+  auto width_at = [](const Renderer& r, double y) {
+    return r.world_to_pixel(30 * um, y * um).x - r.world_to_pixel(0, y * um).x;
+  };
+  CHECK(width_at(high, 20) / width_at(high, 0) > width_at(low, 20) / width_at(low, 0));
+  CHECK(cv::norm(a, b, cv::NORM_L1) > 1e5);
+}
+
 // The 3D views' cells are composited on the CPU, rows shared between threads: each pixel is
 // written by one thread, in the chunks' order, so the thread count cannot change the image.
 TEST_CASE("render: perspective and front images do not depend on the compositing thread count") {

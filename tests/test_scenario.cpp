@@ -188,6 +188,21 @@ frame_interval = 0.5
   Scenario k = parse_scenario("[cell]\nk_angular = 3e-16\n", "k.toml");
   CHECK(k.model.cell.k_a == doctest::Approx(3e-16));
   CHECK(k.bending_B == 0);
+
+  Scenario c = parse_scenario(
+      "[output]\nview = \"perspective\"\ncamera_x = 12\ncamera_y = -3\ncamera_extent = 40\ncamera_elevation = 60\n",
+      "c.toml");
+  CHECK(c.output.view == "perspective");
+  CHECK(c.output.camera_x == doctest::Approx(12e-6));
+  CHECK(c.output.camera_y == doctest::Approx(-3e-6));
+  CHECK(c.output.camera_extent == doctest::Approx(40e-6));
+  CHECK(c.output.camera_elevation == doctest::Approx(M_PI / 3));
+  Scenario d = parse_scenario("", "d.toml");  // automatic camera
+  CHECK(d.output.view == "top");
+  CHECK(std::isnan(d.output.camera_x));
+  CHECK(std::isnan(d.output.camera_y));
+  CHECK(d.output.camera_extent == 0);
+  CHECK(d.output.camera_elevation == doctest::Approx(35 * M_PI / 180));
 }
 
 TEST_CASE("scenario: an empty file gives the thesis Chapter 2 defaults") {
@@ -283,6 +298,15 @@ TEST_CASE("scenario: out-of-range values are errors naming file, key and range")
   CHECK(contains(error_of("[domain]\nkind = \"open\"\ndensity = 5e6\n"),
                  "domain.density: only for domain.kind = \"periodic\""));
   CHECK(contains(error_of("description = \"\"\"a\nb\"\"\"\n"), "description: contains a line break"));
+  CHECK(error_of("[output]\nview = \"side\"\n") ==
+        "scenarios/x.toml: output.view: \"side\" is not a known value; allowed: top, perspective, front");
+  CHECK(error_of("[output]\ncamera_extent = 0\n") ==
+        "scenarios/x.toml: output.camera_extent: 0 is out of range; allowed: > 0 um (side of the square shown; "
+        "default: the domain)");
+  CHECK(contains(error_of("[output]\ncamera_x = inf\n"), "output.camera_x: inf is out of range; allowed: finite um"));
+  CHECK(contains(error_of("[output]\ncamera_elevation = 4\n"),
+                 "output.camera_elevation: 4 is out of range; allowed: 5 .. 90 degrees"));
+  CHECK(error_of("[output]\ncamera_elevation = 90\n").empty());
 }
 
 TEST_CASE("scenario: TOML syntax errors name file and line:column") {

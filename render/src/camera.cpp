@@ -65,10 +65,10 @@ Camera make_top(const Bounds& b, int vp_w, int vp_h) {
   return c;
 }
 
-Camera make_perspective(const Bounds& b, double height_um, int vp_w, int vp_h) {
+Camera make_perspective(const Bounds& b, double height_um, int vp_w, int vp_h, double elevation) {
   Camera c;
   c.ortho = false;
-  const float fovy = 30.0f * static_cast<float>(M_PI) / 180.0f, elev = 35.0f * static_cast<float>(M_PI) / 180.0f;
+  const float fovy = 30.0f * static_cast<float>(M_PI) / 180.0f, elev = static_cast<float>(elevation);
   const float aspect = static_cast<float>(vp_w) / static_cast<float>(vp_h);
   const V3 target(static_cast<float>(b.cx()), static_cast<float>(b.cy()), 0);
   const V3 dir(0, -std::cos(elev), std::sin(elev));

@@ -2,6 +2,7 @@
 // Cameras for the three views. World units on the GPU are micrometres;
 // z is up from the substrate (z = 0). Image +y is world +y in the top view.
 #include <Eigen/Dense>
+#include <cmath>
 
 namespace myxo::render::detail {
 
@@ -26,8 +27,8 @@ struct Camera {
 
 // Top view: bounds expanded to the viewport aspect, centred.
 Camera make_top(const Bounds& b, int vp_w, int vp_h);
-// Oblique perspective from the -y side, 35 degrees elevation, fitting b.
-Camera make_perspective(const Bounds& b, double height_um, int vp_w, int vp_h);
+// Oblique perspective from the -y side at `elevation` (rad) above the substrate, fitting b.
+Camera make_perspective(const Bounds& b, double height_um, int vp_w, int vp_h, double elevation = 35 * M_PI / 180);
 // Orthographic side view looking along +y; substrate at 30% image height.
 Camera make_front(const Bounds& b, double height_um, int vp_w, int vp_h);
 

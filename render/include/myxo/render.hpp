@@ -2,6 +2,8 @@
 // Off-screen renderer for myxo frames (OSMesa/llvmpipe + OpenCV).
 // Knows frames, not forces. All inputs SI (m, s, m/s, J); labels in um, min.
 // Output images are BGR 8-bit, top row first.
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -34,6 +36,12 @@ struct RenderOptions {
   double strain_max_J = 0;
   bool furniture = true;           // time stamp, scale bar, colour bar, title
   double extent_m = 0;             // open domain: fixed view side (0 = fit)
+  // Camera override: the square of side camera_extent_m around (camera_x_m, camera_y_m) is fitted
+  // into the view (0 / NaN: the domain and its centre); perspective elevation above the substrate.
+  double camera_x_m = std::numeric_limits<double>::quiet_NaN();
+  double camera_y_m = std::numeric_limits<double>::quiet_NaN();
+  double camera_extent_m = 0;
+  double camera_elevation_rad = 35 * M_PI / 180;
   int threads = 0;                 // CPU threads compositing the perspective and front views' cells
                                    // (0 = all cores); the image does not depend on it
 };

@@ -106,6 +106,11 @@ const std::vector<Key>& schema() {
       {"output.width", Type::Int, "16 .. 7680, even"},
       {"output.height", Type::Int, "16 .. 7680, even"},
       {"output.title", Type::String, "one line of text"},
+      {"output.view", Type::Enum, "top, perspective, front", {"top", "perspective", "front"}},
+      {"output.camera_x", Type::Float, "finite um (the view's centre; default: the domain's)"},
+      {"output.camera_y", Type::Float, "finite um (the view's centre; default: the domain's)"},
+      {"output.camera_extent", Type::Float, "> 0 um (side of the square shown; default: the domain)"},
+      {"output.camera_elevation", Type::Float, "5 .. 90 degrees (perspective)"},
   };
   return keys;
 }
@@ -419,6 +424,11 @@ void validate_as(const Scenario& s, const std::string& o) {
               out.height);
   if (out.title.find('\n') != std::string::npos)
     fail(o, "output.title", "contains a line break", allowed("output.title"));
+  const Key* view = find_key("output.view");
+  if (std::find(view->values.begin(), view->values.end(), out.view) == view->values.end())
+    fail(o, "output.view", "\"" + out.view + "\" is not a known value", view->allowed);
+  check_range(out.camera_elevation >= 5 * degree && out.camera_elevation <= 90 * degree, o,
+              "output.camera_elevation", to_degree(out.camera_elevation));
   if (s.description.find('\n') != std::string::npos)
     fail(o, "description", "contains a line break", allowed("description"));
   check_range(s.threads >= 0 && s.threads <= 1024, o, "threads", s.threads);
@@ -552,6 +562,17 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
   out.width = static_cast<int>(rd.integer("output.width", out.width, 0, 1 << 20));
   out.height = static_cast<int>(rd.integer("output.height", out.height, 0, 1 << 20));
   out.title = rd.str("output.title", "");
+  out.view = rd.choice("output.view", out.view);
+  auto camera = [&](const char* key, double& to, bool positive) {  // absent: automatic
+    if (!rd.has(key)) return;
+    const double v = rd.num(key, 0);
+    if (!(std::isfinite(v) && (!positive || v > 0))) check_range(false, origin, key, v);
+    to = v * um;
+  };
+  camera("output.camera_x", out.camera_x, false);
+  camera("output.camera_y", out.camera_y, false);
+  camera("output.camera_extent", out.camera_extent, true);
+  out.camera_elevation = rd.num("output.camera_elevation", to_degree(out.camera_elevation)) * degree;
 
   validate_as(s, origin);
 

@@ -2,7 +2,9 @@
 // A scenario: everything one run needs, read from a TOML file (user units) and
 // converted to SI here. Bad input throws ScenarioError with a one-line message
 // naming the file, the key and the allowed range.
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +46,13 @@ struct OutputParams {
   std::string colouring = "plain";  // plain | speed (more in the renderer issue)
   int width = 1280, height = 720;   // movie size, pixels
   std::string title;                // optional title line
+  std::string view = "top";         // top | perspective | front
+  // Camera: the square of side camera_extent (m) around (camera_x, camera_y) (m) is fitted into
+  // the view; NaN / 0: the domain's centre / the periodic box or the cells' bounding box.
+  double camera_x = std::numeric_limits<double>::quiet_NaN();
+  double camera_y = std::numeric_limits<double>::quiet_NaN();
+  double camera_extent = 0;
+  double camera_elevation = 35 * M_PI / 180;  // perspective: the view's angle above the substrate, rad
 };
 
 struct Scenario {
