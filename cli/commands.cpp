@@ -273,7 +273,7 @@ int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
   std::printf("wrote %s/table.csv (%zu runs", out_dir.c_str(), rows.size());
   if (failed > 0) std::printf(", %ld failed: see the status column; a failed run is not run again until its directory is deleted", static_cast<long>(failed));
   std::printf(")\n");
-  return 0;
+  return failed > 0 ? 1 : 0;  // the other runs are finished; a script still learns that some are not
 }
 
 int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::string& out_dir) {

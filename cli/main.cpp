@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   analyze->add_flag("--no-plots", an_no_plots, "CSV and JSON only, no gnuplot PNGs");
 
   std::string sweep_spec, sweep_out = "sweep";
-  auto* sweep = app.add_subcommand("sweep", "run a parameter sweep (axes x seeds) on all cores into one table; resumes");
+  auto* sweep = app.add_subcommand("sweep", "run a parameter sweep (axes x seeds) on all cores into one table; resumes; exit 1 if a run failed");
   sweep->add_option("spec", sweep_spec, "sweep spec TOML (docs/SWEEP.md)")->required()->check(CLI::ExistingFile);
   sweep->add_option("--out", sweep_out, "output directory")->capture_default_str();
 

@@ -43,6 +43,9 @@ expect 1 "^myxo: error: unstable at t = .* s: cell .*step collapsed.*largest for
   grep -q '"status": "failed"' "$dir/unstable/summary.json" && grep -q '"error": "unstable at t = ' "$dir/unstable/summary.json" ||
   { echo "FAIL: unstable run: not one line, or summary not \"failed\" with the error"; fails=$((fails + 1)); }
 expect 0 "frames analysed" -- "$myxo" analyze "$dir/unstable/trajectory.h5" --no-plots --out "$dir/unstable/analysis"
+# A sweep with one such run finishes the other and exits 1, saying how many failed.
+printf 'scenario = "demo"\nseeds = [1]\nparallel = 1\nset = ["output.duration=0.05", "output.frame_interval=0.01", "init.cells=20", "cell.particles=2", "cell.k_angular=1e-15", "cell.k_linear=1e-5", "solver.min_step=1e-3"]\n[axes]\n"cell.k_contact" = [6e-4, 10.0]\n' > "$dir/sweep.toml"
+expect 1 "2 runs, 1 failed" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep"
 # myxo precision: a shipped scene by its subfolder name, shortened; bad options exit 2.
 prec=(precision precision/flailing-rear --set output.duration=0.05 --set output.frame_interval=0.01 --horizon 1
       --integrators dopri5,rosenbrock --atols 2.5e-9 --reference-atol 2.5e-11)
@@ -59,5 +62,5 @@ expect 2 "give a scenario" -- "$myxo" precision --out "$dir/prec-bad"
 rm -f "$dir/prec/precision.png"
 expect 0 "wrote" -- "$myxo" precision --replot "$dir/prec"
 [ -s "$dir/prec/precision.png" ] || { echo "FAIL: replot wrote no PNG"; fails=$((fails + 1)); }
-echo "cli: $((22 - fails)) passed, $fails failed"
+echo "cli: $((23 - fails)) passed, $fails failed"
 [ "$fails" -eq 0 ]
