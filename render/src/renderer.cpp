@@ -158,17 +158,6 @@ struct Renderer::Impl {
       draw_orientation_legend(out, L.legend, text, st);
   }
 
-  // What the camera fits: the domain (periodic box, or the open frame's bounds), or the square
-  // of side camera_extent_m around the camera centre (either part defaulting to the domain's).
-  Bounds view_bounds(const Bounds& domain) const {
-    const double um = 1e6;
-    const double cx = std::isfinite(opt.camera_x_m) ? opt.camera_x_m * um : domain.cx();
-    const double cy = std::isfinite(opt.camera_y_m) ? opt.camera_y_m * um : domain.cy();
-    const double hw = opt.camera_extent_m > 0 ? 0.5 * opt.camera_extent_m * um : 0.5 * domain.w();
-    const double hh = opt.camera_extent_m > 0 ? 0.5 * opt.camera_extent_m * um : 0.5 * domain.h();
-    return {cx - hw, cx + hw, cy - hh, cy + hh};
-  }
-
   const cv::Mat& draw(const Frame& f) {
     ctx.make_current();
     build_scene(f, opt, scene);
@@ -178,11 +167,10 @@ struct Renderer::Impl {
                          static_cast<float>(L.plot.width), static_cast<float>(L.plot.height)};
     Camera cam;
     const double R = scene.radius_um;
-    const Bounds shown = view_bounds(scene.bounds);
-    if (opt.view == View::Top) cam = make_top(shown, L.plot.width, L.plot.height);
+    if (opt.view == View::Top) cam = make_top(scene.view, L.plot.width, L.plot.height);
     else if (opt.view == View::Perspective)
-      cam = make_perspective(shown, 2 * R, L.plot.width, L.plot.height, opt.camera_elevation_rad);
-    else cam = make_front(shown, 2 * R, L.plot.width, L.plot.height);
+      cam = make_perspective(scene.view, 2 * R, L.plot.width, L.plot.height, opt.camera_elevation_rad);
+    else cam = make_front(scene.view, 2 * R, L.plot.width, L.plot.height);
     if (opt.view != View::Top) sort_back_to_front(scene, cam, opt.view == View::Front);
     last_cam = cam;
     std::copy(vp, vp + 4, last_vp);

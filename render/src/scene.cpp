@@ -131,6 +131,13 @@ void build_scene(const Frame& f, const RenderOptions& opt, SceneData& s) {
     double m = 0.05 * std::max(x1 - x0, y1 - y0) + 2 * R;
     s.bounds = {x0 - m, x1 + m, y0 - m, y1 + m};
   }
+  // The camera square of side camera_extent_m around the camera centre, either part defaulting
+  // to the domain's.
+  const double vx = std::isfinite(opt.camera_x_m) ? opt.camera_x_m / kUm : s.bounds.cx();
+  const double vy = std::isfinite(opt.camera_y_m) ? opt.camera_y_m / kUm : s.bounds.cy();
+  const double hw = 0.5 * (opt.camera_extent_m > 0 ? opt.camera_extent_m / kUm : s.bounds.w());
+  const double hh = 0.5 * (opt.camera_extent_m > 0 ? opt.camera_extent_m / kUm : s.bounds.h());
+  s.view = {vx - hw, vx + hw, vy - hh, vy + hh};
 
   s.instances.clear();
   const float Lx = static_cast<float>(s.bounds.w()), Ly = static_cast<float>(s.bounds.h()), r = static_cast<float>(R);

@@ -16,6 +16,7 @@ struct SceneData {
   std::vector<uint8_t> colours;   // cells*(N-1)*4, RGBA8
   std::vector<Instance> instances;
   Bounds bounds;                  // periodic: the box; open: fitted/fixed extent
+  Bounds view;                    // what the camera fits: bounds, or the RenderOptions camera square
   Scale scale;                    // colour bar scale (speed, strain)
   double radius_um = 0.25;
 };
