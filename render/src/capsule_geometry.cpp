@@ -11,8 +11,8 @@ namespace {
 // Adds the oriented quads of one projected instance: chunks of `per_chunk`
 // segments, each quad aligned with its chunk's end-to-end direction and padded
 // by `pad` px around the chunk's body (and shadow) points.
-void add_chunks(const float* pts, int N, bool shadows, int per_chunk, float pad, const GpuInstance& proto,
-                std::vector<GpuInstance>& out) {
+void add_chunks(const float* pts, int N, bool shadows, int per_chunk, float pad, const Chunk& proto,
+                std::vector<Chunk>& out) {
   for (int s0 = 0; s0 < N - 1; s0 += per_chunk) {
     const int s1 = std::min(s0 + per_chunk, N - 1) - 1;
     float ux = pts[4 * (s1 + 1)] - pts[4 * s0], uy = pts[4 * (s1 + 1) + 1] - pts[4 * s0 + 1];
@@ -27,7 +27,7 @@ void add_chunks(const float* pts, int N, bool shadows, int per_chunk, float pad,
         b0 = std::min(b0, b); b1 = std::max(b1, b);
       }
     a0 -= pad; a1 += pad; b0 -= pad; b1 += pad;
-    GpuInstance g = proto;
+    Chunk g = proto;
     g.corner_px[0] = a0 * ux - b0 * uy;
     g.corner_px[1] = a0 * uy + b0 * ux;
     g.edges_px[0] = (a1 - a0) * ux;
@@ -63,7 +63,7 @@ int coarsest_stride(const float* pts, int N, bool shadows, float tol) {
 }  // namespace
 
 void project_cells(const std::vector<float>& pos, const std::vector<Instance>& instances, const CapsuleParams& p,
-                   std::vector<float>& points, std::vector<GpuInstance>& out) {
+                   std::vector<float>& points, std::vector<Chunk>& out) {
   const Camera& cam = *p.camera;
   const int N = p.N;
   const float R = p.radius, scale = cam.proj_y * p.viewport[3] * 0.5f;
@@ -117,7 +117,7 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
         const float dx = q[4 * stride] - q[0], dy = q[4 * stride + 1] - q[1];
         q[3] = 1.0f / std::max(dx * dx + dy * dy, 1e-6f);
       }
-    GpuInstance g{};
+    Chunk g{};
     g.index = static_cast<int32_t>(slots);
     g.cell = in.cell;
     g.lead = in.lead;

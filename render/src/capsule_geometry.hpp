@@ -32,6 +32,6 @@ Eigen::Vector3f light_direction();
 // Project instances to window pixels: points (2N texels of x, y, r_px, 1/|segment|^2 px^-2 per
 // instance) and quads. Instances with a particle behind the camera are dropped.
 void project_cells(const std::vector<float>& positions_um, const std::vector<Instance>& instances,
-                   const CapsuleParams& p, std::vector<float>& points, std::vector<GpuInstance>& out);
+                   const CapsuleParams& p, std::vector<float>& points, std::vector<Chunk>& out);
 
 }  // namespace myxo::render::detail

@@ -112,7 +112,6 @@ ScreenBox screen_box(const CapsuleParams& p, float z) {
 
 struct Shared {
   const std::vector<float>& points;
-  const std::vector<GpuInstance>& chunks;
   const std::vector<uint8_t>& colours;
   const CapsuleParams& p;
   Eigen::Vector3f light;  // eye space
@@ -123,7 +122,7 @@ struct Shared {
 };
 
 // One chunk over the pixels of the bands of thread `k` of `threads`.
-void composite_chunk(const Shared& s, const GpuInstance& g, int k, int threads) {
+void composite_chunk(const Shared& s, const Chunk& g, int k, int threads) {
   const CapsuleParams& p = s.p;
   const int N = p.N;
   const float* body = &s.points[static_cast<size_t>(g.index) * 2 * N * 4];
@@ -244,13 +243,13 @@ void composite_chunk(const Shared& s, const GpuInstance& g, int k, int threads) 
 
 }  // namespace
 
-void composite_capsules(const std::vector<float>& points, const std::vector<GpuInstance>& chunks,
+void composite_capsules(const std::vector<float>& points, const std::vector<Chunk>& chunks,
                         const std::vector<uint8_t>& colours, const CapsuleParams& p, uint8_t* rgba, int width,
                         int height, int threads) {
   if (chunks.empty()) return;
   const Camera& cam = *p.camera;
   const bool clip = p.clip_mode != 0 && p.clip[2] > p.clip[0];
-  Shared s{points, chunks, colours, p, (cam.view.block<3, 3>(0, 0) * light_direction()).normalized(), clip,
+  Shared s{points, colours, p, (cam.view.block<3, 3>(0, 0) * light_direction()).normalized(), clip,
            {}, {}, rgba, width, height};
   if (clip) {
     s.axis_box = screen_box(p, p.radius);
@@ -258,7 +257,7 @@ void composite_capsules(const std::vector<float>& points, const std::vector<GpuI
   }
   threads = std::max(1, threads);
   auto work = [&](int k) {
-    for (const GpuInstance& g : chunks) composite_chunk(s, g, k, threads);
+    for (const Chunk& g : chunks) composite_chunk(s, g, k, threads);
   };
   std::vector<std::thread> pool;
   for (int k = 1; k < threads; ++k) pool.emplace_back(work, k);

@@ -22,7 +22,7 @@ namespace myxo::render::detail {
 
 // points and chunks as made by project_cells (GL window pixels, y up); colours: cells*(N-1)
 // RGBA bytes; rgba: width x height RGBA bytes, row 0 = top of the image. threads >= 1.
-void composite_capsules(const std::vector<float>& points, const std::vector<GpuInstance>& chunks,
+void composite_capsules(const std::vector<float>& points, const std::vector<Chunk>& chunks,
                         const std::vector<uint8_t>& colours, const CapsuleParams& p, uint8_t* rgba, int width,
                         int height, int threads);
 

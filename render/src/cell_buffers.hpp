@@ -1,8 +1,8 @@
 #pragma once
-// GPU-side copy of one frame's cells, already projected to window pixels:
-// per drawn instance 2N texels (axis points x, y, radius px; then the drop
-// shadow points), per-segment colours, and one oriented quad per chunk of
-// consecutive segments of each instance.
+// One frame's cells, projected to window pixels (capsule_geometry), and their
+// GPU-side copy for the top view's tile shader: per drawn instance 2N texels
+// (axis points x, y, radius px; then the drop shadow points) and per-segment
+// colours, as texture buffers.
 #include <cstdint>
 #include <vector>
 
@@ -17,7 +17,7 @@ struct Instance {       // one drawn copy of a cell (the cell or a periodic imag
   int32_t lead;         // 1: particle 0 leads, 0: particle N-1 leads
 };
 
-struct GpuInstance {    // one chunk of segments with the oriented quad fitted around it
+struct Chunk {          // consecutive segments of one instance, and the oriented quad fitted around them
   float corner_px[2];   // window-pixel quad corner (GL, y up)
   float edges_px[4];    // the quad's two edge vectors: corner + a e1 + b e2, a, b in [0, 1]
   int32_t index;        // instance index into the point buffer (2N texels each)
@@ -32,16 +32,14 @@ class CellBuffers {
   void create();
   void destroy();
   // points: instances*2N*4 floats; colours: cells*(N-1)*4 bytes.
-  void upload(const std::vector<float>& points, const std::vector<uint8_t>& colours,
-              const std::vector<GpuInstance>& instances);
-  void bind() const;  // VAO + textures: unit 0 points, unit 1 colours
-  int instances() const { return count_; }
+  void upload(const std::vector<float>& points, const std::vector<uint8_t>& colours);
+  // An empty VAO (a core profile draws only with one bound; the tile pass's quad comes from
+  // gl_VertexID) + textures: unit 0 points, unit 1 colours.
+  void bind() const;
 
  private:
   TextureBuffer pts_, col_;
-  GLuint vao_ = 0, vbo_ = 0;
-  size_t vbo_capacity_ = 0;
-  int count_ = 0;
+  GLuint vao_ = 0;
 };
 
 }  // namespace myxo::render::detail

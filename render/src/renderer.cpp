@@ -51,7 +51,7 @@ struct Renderer::Impl {
   FloorPass floor_pass;
   GLuint fbo = 0, colour_rb = 0;  // MSAA target (samples > 1 only)
   std::vector<float> points;
-  std::vector<GpuInstance> gpu_instances;
+  std::vector<Chunk> chunks;
   int samples = 1;
   int threads = 1;
   cv::Mat out;
@@ -187,8 +187,8 @@ struct Renderer::Impl {
       cp.clip[3] = static_cast<float>(scene.bounds.y1);
       cp.clip_mode = opt.view == View::Front ? 2 : opt.view == View::Perspective ? 1 : 0;  // top: scissor
     }
-    project_cells(scene.positions, scene.instances, cp, points, gpu_instances);
-    if (opt.view == View::Top) cells.upload(points, scene.colours, gpu_instances);  // 3D: composited on the CPU
+    project_cells(scene.positions, scene.instances, cp, points, chunks);
+    if (opt.view == View::Top) cells.upload(points, scene.colours);  // 3D: composited on the CPU
 
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, W, H);
@@ -215,7 +215,7 @@ struct Renderer::Impl {
       if (opt.colouring == Colouring::Cluster) glClearColor(0.87f, 0.88f, 0.90f, 1);
       else glClearColor(kBoxGL[0], kBoxGL[1], kBoxGL[2], 1);
       glClear(GL_COLOR_BUFFER_BIT);
-      bin_segments(points, gpu_instances, f.N, vp, bins);
+      bin_segments(points, chunks, f.N, vp, bins);
       tiles.draw(cells, bins, f.N);  // still scissored to the box: cells split at the edges
     } else if (opt.view == View::Perspective) {
       const double m = 0.08 * std::max(scene.bounds.w(), scene.bounds.h());
@@ -241,7 +241,7 @@ struct Renderer::Impl {
     glFinish();
     check_gl("draw");
     if (opt.view != View::Top)  // cells over the substrate, in the OSMesa buffer (after the MSAA resolve)
-      composite_capsules(points, gpu_instances, scene.colours, cp, ctx.rgba(), W, H, threads);
+      composite_capsules(points, chunks, scene.colours, cp, ctx.rgba(), W, H, threads);
     cv::Mat rgba(H, W, CV_8UC4, ctx.rgba());
     cv::cvtColor(rgba, out, cv::COLOR_RGBA2BGR);
     if (opt.furniture) furniture(f, L, cam, scene.scale);

@@ -84,7 +84,7 @@ void for_tiles(const float* a, const float* b, float pad, const TileBins& bins, 
 }
 }  // namespace
 
-void bin_segments(const std::vector<float>& points, const std::vector<GpuInstance>& quads, int N,
+void bin_segments(const std::vector<float>& points, const std::vector<Chunk>& quads, int N,
                   const float viewport[4], TileBins& bins) {
   // Tiles are aligned to window pixels (multiples of `tile`), so that at 4 px each
   // of llvmpipe's 4x4 shading blocks lies in one tile and runs one loop count.
@@ -98,7 +98,7 @@ void bin_segments(const std::vector<float>& points, const std::vector<GpuInstanc
   // Each chunk's segments [s0, s1] at its stride; coverage reaches 0.5 px beyond
   // the radius (at least 0.5 px), as in project_cells' quads.
   auto each_segment = [&](auto&& g) {
-    for (const GpuInstance& q : quads) {
+    for (const Chunk& q : quads) {
       const int s0 = q.segments & 255, s1 = (q.segments >> 8) & 255, st = std::max(q.segments >> 16, 1);
       const float* base = &points[static_cast<size_t>(q.index) * 2 * static_cast<size_t>(N) * 4];
       for (int s = s0; s + st <= s1 + 1; s += st) {
@@ -108,7 +108,7 @@ void bin_segments(const std::vector<float>& points, const std::vector<GpuInstanc
       }
     }
   };
-  each_segment([&](const GpuInstance&, int, int, const float* a, const float* b, float pad) {
+  each_segment([&](const Chunk&, int, int, const float* a, const float* b, float pad) {
     for_tiles(a, b, pad, bins, [&](int t) { ++bins.ranges[2 * static_cast<size_t>(t) + 1]; });
   });
   int32_t total = 0;
@@ -118,7 +118,7 @@ void bin_segments(const std::vector<float>& points, const std::vector<GpuInstanc
     bins.ranges[2 * t + 1] = 0;
   }
   bins.entries.resize(4 * static_cast<size_t>(total));
-  each_segment([&](const GpuInstance& q, int s, int st, const float* a, const float* b, float pad) {
+  each_segment([&](const Chunk& q, int s, int st, const float* a, const float* b, float pad) {
     for_tiles(a, b, pad, bins, [&](int t) {
       int32_t* r = &bins.ranges[2 * static_cast<size_t>(t)];
       int32_t* e = &bins.entries[4 * static_cast<size_t>(r[0] + r[1]++)];

@@ -26,7 +26,7 @@ struct TileBins {
 
 // Bins the segments of `quads` (points: 2N texels per slot, window px) over
 // the viewport (GL window x, y, w, h).
-void bin_segments(const std::vector<float>& points, const std::vector<GpuInstance>& quads, int N,
+void bin_segments(const std::vector<float>& points, const std::vector<Chunk>& quads, int N,
                   const float viewport[4], TileBins& bins);
 
 class TilePass {
