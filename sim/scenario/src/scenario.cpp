@@ -270,6 +270,14 @@ struct Reader {
     return root.at_path(path).node();
   }
   bool has(std::string_view path) const { return node(path) != nullptr; }
+  // An optional length in um into `to` (m), left as it is when absent; finite, and > 0 if
+  // `positive`, else out of range.
+  void optional_um(std::string_view path, double& to, bool positive) const {
+    if (!has(path)) return;
+    const double v = num(path, 0);
+    if (!(std::isfinite(v) && (!positive || v > 0))) fail(origin, path, fmt(v) + " is out of range", allowed(path));
+    to = v * units::um;
+  }
 
   [[noreturn]] void type_error(std::string_view path, const char* expected,
                                const toml::node& n) const {
@@ -499,11 +507,7 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
   s.init.kind = init_kind(rd.choice("init.kind", "random"));
   s.init.cells = static_cast<int>(rd.integer("init.cells", s.init.cells, 1, 1000000));
   s.init.offset_fraction = rd.num("init.offset", s.init.offset_fraction);
-  if (rd.has("init.square")) {
-    double sq = rd.num("init.square", 0);
-    if (!(std::isfinite(sq) && sq > 0)) check_range(false, origin, "init.square", sq);
-    s.init.square = sq * um;
-  }
+  rd.optional_um("init.square", s.init.square, true);
   s.init.angle = rd.num("init.angle", 0) * degree;
   s.init.random_direction = rd.boolean("init.random_direction", s.init.random_direction);
   std::string file = rd.str("init.file", "");
@@ -563,15 +567,9 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
   out.height = static_cast<int>(rd.integer("output.height", out.height, 0, 1 << 20));
   out.title = rd.str("output.title", "");
   out.view = rd.choice("output.view", out.view);
-  auto camera = [&](const char* key, double& to, bool positive) {  // absent: automatic
-    if (!rd.has(key)) return;
-    const double v = rd.num(key, 0);
-    if (!(std::isfinite(v) && (!positive || v > 0))) check_range(false, origin, key, v);
-    to = v * um;
-  };
-  camera("output.camera_x", out.camera_x, false);
-  camera("output.camera_y", out.camera_y, false);
-  camera("output.camera_extent", out.camera_extent, true);
+  rd.optional_um("output.camera_x", out.camera_x, false);  // absent: automatic
+  rd.optional_um("output.camera_y", out.camera_y, false);
+  rd.optional_um("output.camera_extent", out.camera_extent, true);
   out.camera_elevation = rd.num("output.camera_elevation", to_degree(out.camera_elevation)) * degree;
 
   validate_as(s, origin);
