@@ -307,6 +307,8 @@ TEST_CASE("scenario: out-of-range values are errors naming file, key and range")
   CHECK(contains(error_of("[output]\ncamera_elevation = 4\n"),
                  "output.camera_elevation: 4 is out of range; allowed: 5 .. 90 degrees"));
   CHECK(error_of("[output]\ncamera_elevation = 90\n").empty());
+  CHECK(error_of("[init]\nsquare = 0\n") == "scenarios/x.toml: init.square: 0 is out of range; allowed: > 0 um");
+  CHECK(parse_scenario("[init]\nsquare = 12\n", "s.toml").init.square == doctest::Approx(12e-6));
 }
 
 TEST_CASE("scenario: TOML syntax errors name file and line:column") {
