@@ -121,19 +121,87 @@ struct Shared {
   int width, height;
 };
 
+// What one chunk's pixels need, read once per chunk.
+struct ChunkView {
+  const float* body;    // the instance's N axis points (x, y, radius px, 1/|segment|^2)
+  const float* shadow;  // and its N shadow points
+  const float* lead;    // the leading particle's point
+  const uint8_t* colours;  // the cell's N-1 segment colours
+  int s0, s1, st, lo, hi;  // own segments [s0, s1], particle stride, searched range [lo, hi]
+  float br, sr, soft;      // body and shadow radius, shadow softness (px)
+  bool clip;               // the chunk's box crosses the periodic box's edge
+};
+
+// The body's share of a pixel: coverage by the chunk (cov: it owns the nearest segment) and by
+// the cell (cov_here), and the colour (coverage, darker leading pole, tube shading, outline).
+struct BodyPixel {
+  float cov = 0, cov_here = 0, c[3] = {0, 0, 0};
+};
+BodyPixel shade_body(const Shared& s, const ChunkView& v, const Nearest4& nb, int l, float px, float py) {
+  BodyPixel out;
+  const float d = std::sqrt(nb.d2[l]), br = v.br;
+  if (!(d - br < 0.5f)) return out;
+  out.cov_here = cell_coverage(d, br);
+  const int nseg = static_cast<int>(nb.seg[l]);
+  if (nseg < v.s0 || nseg > v.s1) {
+    if (v.clip && !s.axis_box.inside(px, py)) out.cov_here = 0;
+    return out;
+  }
+  out.cov = out.cov_here;
+  // A coarse segment spans st fine ones: the colour of the one at t.
+  const int seg = nseg + std::min(static_cast<int>(nb.t[l] * static_cast<float>(v.st)), v.st - 1);
+  const uint8_t* col = v.colours + 4 * seg;
+  const float* lead = v.lead;
+  const float f = lead_factor(std::sqrt((px - lead[0]) * (px - lead[0]) + (py - lead[1]) * (py - lead[1])), lead[2]);
+  float spec = 0, lit = 1;
+  if (s.p.shaded) {  // impostor tube normal
+    const Eigen::Vector3f& L = s.light;
+    const float rho = std::min(d / std::max(br, 1e-3f), 1.0f);
+    const float nx = d > 0 ? nb.qx[l] / d * rho : 0, ny = d > 0 ? nb.qy[l] / d * rho : 0;
+    const float nz = std::sqrt(std::max(1.0f - rho * rho, 0.0f));
+    const float ndl = nx * L.x() + ny * L.y() + nz * L.z();
+    lit = 0.42f + 0.62f * std::max(ndl, 0.0f);
+    const float rz = std::max(2.0f * ndl * nz - L.z(), 0.0f);  // reflect(-L, n).z
+    const float r2 = rz * rz, r4 = r2 * r2, r5 = r4 * rz, r10 = r5 * r5, r20 = r10 * r10;
+    spec = 0.25f * (r20 * r20);  // ^40
+  }
+  const float outline = outline_factor(d, br);  // a one pixel outline on cells wider than 3 px
+  for (int i = 0; i < 3; ++i) {
+    float c = col[i] * (1.0f / 255.0f) * f;
+    if (s.p.shaded) c = std::min(c * lit + spec, 1.0f);
+    out.c[i] = c * outline;
+  }
+  if (v.clip && !s.axis_box.inside(px, py)) out.cov = out.cov_here = 0;
+  return out;
+}
+
+// The drop shadow's opacity at a pixel the chunk owns the nearest shadow segment of.
+float shade_shadow(const Shared& s, const ChunkView& v, const Nearest4& ns, int l, float px, float py) {
+  const int nseg = static_cast<int>(ns.seg[l]);
+  if (nseg < v.s0 || nseg > v.s1) return 0;
+  const float sh = s.p.shadow_alpha * (1.0f - smoothstep(-0.5f * v.soft, v.soft, std::sqrt(ns.d2[l]) - v.sr));
+  return sh > 0 && v.clip && !s.floor_box.inside(px, py) ? 0.0f : sh;
+}
+
 // One chunk over the pixels of the bands of thread `k` of `threads`.
 void composite_chunk(const Shared& s, const Chunk& g, int k, int threads) {
   const CapsuleParams& p = s.p;
   const int N = p.N;
-  const float* body = &s.points[static_cast<size_t>(g.index) * 2 * N * 4];
-  const float* shadow = body + 4 * N;
-  const int s0 = g.segments & 255, s1 = (g.segments >> 8) & 255, st = std::max(g.segments >> 16, 1);
-  const int lo = std::max(s0 - 1, 0), hi = std::min(s1 + 1, N - 2);
-  const float br = body[2], sr = shadow[2];
-  const float* lead = body + 4 * (g.lead != 0 ? 0 : N - 1);
-  const uint8_t* colours = &s.colours[static_cast<size_t>(g.cell) * (N - 1) * 4];
-  const float body_reach = std::max(br, 0.5f) + 0.5f;  // coverage reaches 0.5 px beyond the radius
-  const float soft = std::max(0.8f * sr, 1.0f), shadow_reach = sr + soft;
+  ChunkView v;
+  v.body = &s.points[static_cast<size_t>(g.index) * 2 * N * 4];
+  v.shadow = v.body + 4 * N;
+  v.lead = v.body + 4 * (g.lead != 0 ? 0 : N - 1);
+  v.colours = &s.colours[static_cast<size_t>(g.cell) * (N - 1) * 4];
+  v.s0 = g.segments & 255;
+  v.s1 = (g.segments >> 8) & 255;
+  v.st = std::max(g.segments >> 16, 1);
+  v.lo = std::max(v.s0 - 1, 0);
+  v.hi = std::min(v.s1 + 1, N - 2);
+  v.br = v.body[2];
+  v.sr = v.shadow[2];
+  v.soft = std::max(0.8f * v.sr, 1.0f);
+  const float body_reach = std::max(v.br, 0.5f) + 0.5f;  // coverage reaches 0.5 px beyond the radius
+  const float shadow_reach = v.sr + v.soft;
   // The quad's bounding box, within the plot.
   const float cx[4] = {g.corner_px[0], g.corner_px[0] + g.edges_px[0], g.corner_px[0] + g.edges_px[2],
                        g.corner_px[0] + g.edges_px[0] + g.edges_px[2]};
@@ -147,20 +215,19 @@ void composite_chunk(const Shared& s, const Chunk& g, int k, int threads) {
   const int y1 = std::min(vy1, static_cast<int>(std::ceil(*std::max_element(cy, cy + 4))));
   if (x0 >= x1 || y0 >= y1) return;
   // Clip tests only for a chunk whose box is not wholly inside the periodic box (convex).
-  bool clip = false;
+  v.clip = false;
   if (s.clip) {
     const float bx[4] = {float(x0), float(x1), float(x1), float(x0)}, by[4] = {float(y0), float(y0), float(y1), float(y1)};
-    for (int i = 0; i < 4 && !clip; ++i)
-      clip = !s.axis_box.inside(bx[i], by[i]) || (p.shadows && !s.floor_box.inside(bx[i], by[i]));
+    for (int i = 0; i < 4 && !v.clip; ++i)
+      v.clip = !s.axis_box.inside(bx[i], by[i]) || (p.shadows && !s.floor_box.inside(bx[i], by[i]));
   }
-  const Eigen::Vector3f& L = s.light;
   for (int ty = y0 - (y0 % kTile + kTile) % kTile; ty < y1; ty += kTile) {
     if ((ty / kBand) % threads != k) continue;
     for (int tx = x0 - (x0 % kTile + kTile) % kTile; tx < x1; tx += kTile) {
       const float tcx = tx + 0.5f * kTile, tcy = ty + 0.5f * kTile;
-      const bool near_body = std::sqrt(distance2(body, lo, hi, st, tcx, tcy)) < body_reach + kTileReach;
+      const bool near_body = std::sqrt(distance2(v.body, v.lo, v.hi, v.st, tcx, tcy)) < body_reach + kTileReach;
       const bool near_shadow =
-          p.shadows && std::sqrt(distance2(shadow, lo, hi, st, tcx, tcy)) < shadow_reach + kTileReach;
+          p.shadows && std::sqrt(distance2(v.shadow, v.lo, v.hi, v.st, tcx, tcy)) < shadow_reach + kTileReach;
       if (!near_body && !near_shadow) continue;
       const F4 px4 = F4{0.5f, 1.5f, 2.5f, 3.5f} + static_cast<float>(tx);
       for (int y = std::max(ty, y0); y < std::min(ty + kTile, y1); ++y) {
@@ -170,11 +237,11 @@ void composite_chunk(const Shared& s, const Chunk& g, int k, int threads) {
         // Lanes within reach of the body (d - br < 0.5) or of the shadow (sb < soft).
         I4 in_body = {0, 0, 0, 0}, in_shadow = {0, 0, 0, 0};
         if (near_body) {
-          nb = nearest4<true>(body, lo, hi, st, px4, py);
-          in_body = nb.d2 < (br + 0.5f) * (br + 0.5f);
+          nb = nearest4<true>(v.body, v.lo, v.hi, v.st, px4, py);
+          in_body = nb.d2 < (v.br + 0.5f) * (v.br + 0.5f);
         }
         if (near_shadow) {
-          ns = nearest4<false>(shadow, lo, hi, st, px4, py);
+          ns = nearest4<false>(v.shadow, v.lo, v.hi, v.st, px4, py);
           in_shadow = ns.d2 < shadow_reach * shadow_reach;
         }
         if (!any_lane(in_body | in_shadow)) continue;
@@ -182,58 +249,14 @@ void composite_chunk(const Shared& s, const Chunk& g, int k, int threads) {
           const int l = x - tx;
           if (!(in_body[l] | in_shadow[l])) continue;
           const float px = px4[l];
-          float cov = 0, cov_here = 0;  // drawn by this chunk; of the cell at this pixel
-          float c[3] = {0, 0, 0};
-          if (in_body[l]) {
-            const float d = std::sqrt(nb.d2[l]);
-            if (d - br < 0.5f) {
-              cov_here = cell_coverage(d, br);
-              const int nseg = static_cast<int>(nb.seg[l]);
-              if (nseg >= s0 && nseg <= s1) {
-                cov = cov_here;
-                // A coarse segment spans st fine ones: the colour of the one at t.
-                const int seg = nseg + std::min(static_cast<int>(nb.t[l] * static_cast<float>(st)), st - 1);
-                const uint8_t* col = colours + 4 * seg;
-                const float dl = std::sqrt((px - lead[0]) * (px - lead[0]) + (py - lead[1]) * (py - lead[1]));
-                const float f = lead_factor(dl, lead[2]);
-                float spec = 0, lit = 1;
-                if (p.shaded) {  // impostor tube normal
-                  const float rho = std::min(d / std::max(br, 1e-3f), 1.0f);
-                  const float nx = d > 0 ? nb.qx[l] / d * rho : 0, ny = d > 0 ? nb.qy[l] / d * rho : 0;
-                  const float nz = std::sqrt(std::max(1.0f - rho * rho, 0.0f));
-                  const float ndl = nx * L.x() + ny * L.y() + nz * L.z();
-                  lit = 0.42f + 0.62f * std::max(ndl, 0.0f);
-                  const float rz = std::max(2.0f * ndl * nz - L.z(), 0.0f);  // reflect(-L, n).z
-                  const float r2 = rz * rz, r4 = r2 * r2, r5 = r4 * rz, r10 = r5 * r5, r20 = r10 * r10;
-                  spec = 0.25f * (r20 * r20);  // ^40
-                }
-                const float outline = outline_factor(d, br);  // a one pixel outline on cells wider than 3 px
-                for (int i = 0; i < 3; ++i) {
-                  float v = col[i] * (1.0f / 255.0f) * f;
-                  if (p.shaded) v = std::min(v * lit + spec, 1.0f);
-                  c[i] = v * outline;
-                }
-                if (clip && !s.axis_box.inside(px, py)) cov = cov_here = 0;
-              } else if (clip && !s.axis_box.inside(px, py)) {
-                cov_here = 0;
-              }
-            }
-          }
-          float sh = 0;
-          if (in_shadow[l] && cov_here < 1.0f) {
-            const int nseg = static_cast<int>(ns.seg[l]);
-            if (nseg >= s0 && nseg <= s1) {
-              const float sb = std::sqrt(ns.d2[l]) - sr;
-              sh = p.shadow_alpha * (1.0f - smoothstep(-0.5f * soft, soft, sb));
-              if (sh > 0 && clip && !s.floor_box.inside(px, py)) sh = 0;
-            }
-          }
-          const float alpha = cov + sh * (1.0f - cov_here);
+          const BodyPixel b = in_body[l] ? shade_body(s, v, nb, l, px, py) : BodyPixel{};
+          const float sh = in_shadow[l] && b.cov_here < 1.0f ? shade_shadow(s, v, ns, l, px, py) : 0.0f;
+          const float alpha = b.cov + sh * (1.0f - b.cov_here);
           if (alpha <= 0) continue;
           uint8_t* o = row + 4 * x;  // premultiplied over: c cov + dst (1 - alpha); the shadow is black
           for (int i = 0; i < 3; ++i) {
-            const float v = c[i] * cov + o[i] * (1.0f / 255.0f) * (1.0f - alpha);
-            o[i] = static_cast<uint8_t>(std::min(v, 1.0f) * 255.0f + 0.5f);
+            const float c = b.c[i] * b.cov + o[i] * (1.0f / 255.0f) * (1.0f - alpha);
+            o[i] = static_cast<uint8_t>(std::min(c, 1.0f) * 255.0f + 0.5f);
           }
         }
       }
