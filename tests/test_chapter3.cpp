@@ -91,7 +91,7 @@ Positions contact_forces(const Population& pop, bool chapter3) {
   grid.build(pop, pop.r, cell.W, 0.0);
   const SegmentContact sc(cell.k_c, cell.W, 0.0, chapter3);
   Positions F = Positions::Zero(pop.r.rows(), 2);
-  Frames fr;
+  BodyAxes fr;
   const ForceContext ctx{pop, pop.r, fr, &grid};
   sc.add(ctx, 0, pop.cells(), F);
   return F;
@@ -257,13 +257,13 @@ TEST_CASE("chapter3: the tangent points to the particle in front (Fig 3.2)") {
   for (int ke : {1, -1}) {
     CAPTURE(ke);
     pop.ke[0] = ke;
-    Frames fr3, fr2;
+    BodyAxes fr3, fr2;
     fr3.t.resize(N, 2);
     fr3.n.resize(N, 2);
     fr2.t.resize(N, 2);
     fr2.n.resize(N, 2);
-    compute_frames(pop, pop.r, 0, 1, fr3, Rules::Chapter3);
-    compute_frames(pop, pop.r, 0, 1, fr2, Rules::Chapter2);
+    compute_body_axes(pop, pop.r, 0, 1, fr3, Rules::Chapter3);
+    compute_body_axes(pop, pop.r, 0, 1, fr2, Rules::Chapter2);
     double ch2_worst = 0;
     for (int i = 0; i < N; ++i) {
       CAPTURE(i);

@@ -26,7 +26,7 @@ Positions contact_forces(const Population& pop, double box, ParallelContacts rul
   grid.build(pop, pop.r, kCell.W, box);
   const SegmentContact sc(kCell.k_c, kCell.W, box, false, rule);
   Positions F = Positions::Zero(pop.r.rows(), 2);
-  Frames fr;
+  BodyAxes fr;
   const ForceContext ctx{pop, pop.r, fr, &grid};
   sc.add(ctx, 0, pop.cells(), F);
   return F;
@@ -515,7 +515,7 @@ TEST_CASE("D23: segments of one cell fewer than same_cell_gap apart never touch;
   for (int i = 0; i < 30; ++i) pop.r.row(i) = Eigen::Vector2d(i * l0_30, 0);
   NeighbourGrid grid;
   grid.build(pop, pop.r, W, 0);
-  Frames fr;
+  BodyAxes fr;
   const ForceContext ctx{pop, pop.r, fr, &grid};
   auto force = [&](const ForceTerm& t) {
     Positions F = Positions::Zero(pop.r.rows(), 2);

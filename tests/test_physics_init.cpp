@@ -28,7 +28,7 @@ double max_contact_force(const Population& pop, const CellParams& cell, double b
   grid.build(pop, pop.r, cell.W, box);
   const SegmentContact sc(cell.k_c, cell.W, box);
   Positions F = Positions::Zero(pop.r.rows(), 2);
-  Frames fr;
+  BodyAxes fr;
   sc.add(ForceContext{pop, pop.r, fr, &grid}, 0, pop.cells(), F);
   return F.rowwise().norm().maxCoeff();
 }

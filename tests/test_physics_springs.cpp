@@ -25,7 +25,7 @@ Population chain(const std::vector<Eigen::Vector2d>& pts) {
 Positions term_forces(const ForceTerm& term, const Population& pop, const Positions& r,
                       const NeighbourGrid* grid = nullptr) {
   Positions F = Positions::Zero(r.rows(), 2);
-  Frames fr;
+  BodyAxes fr;
   const ForceContext ctx{pop, r, fr, grid};
   term.add(ctx, 0, pop.cells(), F);
   return F;

@@ -143,7 +143,7 @@ duration = 0.2
 frame_interval = 0.1
 )",
                               (dir / "collide.toml").string());
-  const ModelParams m = resolve_model(s);
+  const ModelParams m = s.model;
   const Population p = initial_population(s, m);
   REQUIRE(p.cells() == 2);
   CHECK(p.r(1, 0) == doctest::Approx(-0.6e-6));
@@ -155,7 +155,7 @@ frame_interval = 0.1
   // Branch a run from the last frame of that trajectory.
   Scenario b = s;
   apply_overrides(b, {"init.kind=h5md", "init.file=" + o.trajectory, "init.frame=-1"});
-  const Population q = initial_population(b, resolve_model(b));
+  const Population q = initial_population(b, b.model);
   const Frame last = TrajectoryReader(o.trajectory).read(-1);
   REQUIRE(q.particles() == 6);
   CHECK(q.r(0, 0) == last.position[0]);

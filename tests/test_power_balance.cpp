@@ -107,12 +107,12 @@ TEST_CASE("potential energy: minus its finite-difference gradient is the conserv
   model.engine_forces(p, p.r, Fe);
   const Positions Fc = F - Fe;
   const EnergyTerms e0 = model.potential_energy(p, p.r);
-  MESSAGE("E: linear " << e0.linear << " angular " << e0.angular << " contact " << e0.contact << " limiter "
-                       << e0.limiter << " J");
-  CHECK(e0.linear > 0);
-  CHECK(e0.angular > 0);
-  CHECK(e0.contact > 0);
-  CHECK(e0.limiter > 0);
+  MESSAGE("E: linear " << e0.of("LinearSpring") << " angular " << e0.of("AngularSpring") << " contact " << e0.of("SegmentContact") << " limiter "
+                       << e0.of("BendingLimiter") << " J");
+  CHECK(e0.of("LinearSpring") > 0);
+  CHECK(e0.of("AngularSpring") > 0);
+  CHECK(e0.of("SegmentContact") > 0);
+  CHECK(e0.of("BendingLimiter") > 0);
   const double h = 1e-12;  // m
   double worst = 0, scale = 0;
   for (int row = 0; row < p.particles(); ++row)

@@ -17,6 +17,12 @@ using namespace myxo;
 namespace fs = std::filesystem;
 
 namespace {
+// B as the scenario asked for it (cell.bending, J*m), 0 when it gave cell.k_angular.
+double bending_B(const myxo::Scenario& s) {
+  const auto it = s.model.law_values.find("cell.bending");
+  return it == s.model.law_values.end() ? 0.0 : it->second;
+}
+
 
 std::string shipped_dir() { return std::string(MYXO_SOURCE_DIR) + "/scenarios"; }
 
@@ -69,7 +75,7 @@ TEST_CASE("scenario: every shipped scenario parses and validates") {
     Scenario again = parse_scenario(s.resolved_toml, p.string());
     CHECK(again.model.cell.v_b == s.model.cell.v_b);
     CHECK(again.model.domain.side == s.model.domain.side);
-    CHECK(again.bending_B == s.bending_B);
+    CHECK(bending_B(again) == bending_B(s));
     CHECK(again.output.duration == s.output.duration);
     names.insert(s.name);
   }
@@ -110,7 +116,7 @@ TEST_CASE("scenario: shipped movies carry the thesis parameters (MOVIES.md)") {
     Scenario s = load(r.name);
     CHECK(s.init.cells == r.cells);
     CHECK(s.model.cell.engine == r.engine);
-    CHECK(s.bending_B == doctest::Approx(r.B));
+    CHECK(bending_B(s) == doctest::Approx(r.B));
     CHECK(s.init.kind == r.init);
     CHECK(s.model.domain.periodic == r.periodic);
     CHECK(s.model.reversal.enabled == r.reversing);
@@ -174,7 +180,7 @@ frame_interval = 0.5
   CHECK(s.model.cell.F_e == doctest::Approx(20e-12));
   CHECK(s.model.cell.L == doctest::Approx(4e-6));
   CHECK(s.model.cell.W == doctest::Approx(0.4e-6));
-  CHECK(s.bending_B == doctest::Approx(1.2e-23));
+  CHECK(bending_B(s) == doctest::Approx(1.2e-23));
   CHECK(s.model.reversal.mean == doctest::Approx(600));
   CHECK(s.model.reversal.sd == doctest::Approx(30));
   CHECK(s.model.domain.side == doctest::Approx(100e-6));  // sqrt(500 / 5e6 cm^-2)
@@ -187,7 +193,7 @@ frame_interval = 0.5
 
   Scenario k = parse_scenario("[cell]\nk_angular = 3e-16\n", "k.toml");
   CHECK(k.model.cell.k_a == doctest::Approx(3e-16));
-  CHECK(k.bending_B == 0);
+  CHECK(bending_B(k) == 0);
 
   Scenario c = parse_scenario(
       "[output]\nview = \"perspective\"\ncamera_x = 12\ncamera_y = -3\ncamera_extent = 40\ncamera_elevation = 60\n",
@@ -340,7 +346,7 @@ TEST_CASE("scenario: load_scenario reports missing files and finds shipped names
 TEST_CASE("scenario: overrides change values, are validated and name --set") {
   Scenario s = load_scenario(shipped_dir() + "/demo.toml");
   apply_override(s, "cell.bending=1.2e-23");
-  CHECK(s.bending_B == doctest::Approx(1.2e-23));
+  CHECK(bending_B(s) == doctest::Approx(1.2e-23));
   apply_override(s, "cell.speed = 2");
   CHECK(s.model.cell.v_b == doctest::Approx(2e-6 / 60));
   apply_override(s, "cell.engine=rear");  // bare word for an enum
@@ -369,7 +375,7 @@ TEST_CASE("scenario: overrides change values, are validated and name --set") {
   apply_override(s, "domain.density=4e7");
   CHECK(s.model.domain.side == doctest::Approx(std::sqrt(500 / 4e11)));
   apply_override(s, "cell.k_angular=1e-16");
-  CHECK(s.bending_B == 0);
+  CHECK(bending_B(s) == 0);
   CHECK(s.model.cell.k_a == doctest::Approx(1e-16));
   // A new table is created when needed.
   Scenario e = parse_scenario("", "e.toml");
@@ -455,7 +461,7 @@ TEST_CASE("scenario: contacts.parallel selects the contact rule for nearly paral
         "x.toml: contacts.parallel: expected a string, got boolean true; allowed: thesis, interval");
   CHECK(error_of("[contacts]\nparalel = \"interval\"\n", "x.toml") ==
         "x.toml: contacts.paralel: unknown key (did you mean contacts.parallel?); allowed: enabled, "
-        "bending_limiter, parallel");
+        "parallel, bending_limiter");
   CHECK(override_error(s, "contacts.parallel=middle") ==
         "--set: contacts.parallel: \"middle\" is not a known value; allowed: thesis, interval");
   apply_override(s, "contacts.parallel=thesis");

@@ -1,6 +1,7 @@
-# Force laws (one file each), the right-hand side and the broad phase.
-add_library(myxo_forces STATIC
-  linear_spring.cpp angular_spring.cpp engine.cpp drag.cpp contacts.cpp bending_limiter.cpp
-  neighbour_grid.cpp model.cpp calibration.cpp energy.cpp)
+# Force laws (one file each in laws/, registered in laws.def), the body axes and the drag, the
+# right-hand side (Model) and the broad phase.
+file(GLOB law_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laws/*.cpp)
+add_library(myxo_forces STATIC ${law_sources} laws.cpp
+  body_axes.cpp anisotropic_drag.cpp neighbour_grid.cpp model.cpp calibration.cpp)
 target_include_directories(myxo_forces PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(myxo_forces PUBLIC myxo_core OpenMP::OpenMP_CXX)

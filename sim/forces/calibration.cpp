@@ -15,7 +15,7 @@ namespace {
 Positions spring_forces(const Population& pop, const Positions& r, const LinearSpring& ls,
                         const AngularSpring& as) {
   Positions F = Positions::Zero(r.rows(), 2);
-  Frames fr;  // springs do not read the frames
+  BodyAxes fr;  // springs do not read the axes
   const ForceContext ctx{pop, r, fr, nullptr};
   ls.add(ctx, 0, 1, F);
   as.add(ctx, 0, 1, F);

@@ -7,34 +7,13 @@
 namespace myxo {
 
 Model::Model(const ModelParams& params)
-    : p_(params),
-      drag_(params.cell.zeta_t(), params.cell.zeta_n(), params.restriction.drag_ratio),
-      contacts_(params.contacts) {
-  const bool ch3 = p_.rules == Rules::Chapter3;
-  const CellParams& c = p_.cell;
-  auto linear = std::make_unique<LinearSpring>(c.k_l, c.l0());
-  linear_ = linear.get();
-  terms_.push_back(std::move(linear));
-  if (c.N >= 3 && c.k_a > 0) {
-    auto angular = std::make_unique<AngularSpring>(c.k_a, 0.1 * c.l0());
-    angular_ = angular.get();
-    terms_.push_back(std::move(angular));
-  }
-  if (c.engine == EngineKind::Distributed)
-    terms_.push_back(std::make_unique<DistributedEngine>(c.F_e));
-  else
-    terms_.push_back(std::make_unique<RearEngine>(c.F_e));
-  if (contacts_) {
-    const double box = p_.domain.periodic ? p_.domain.side : 0.0;
-    auto contact = std::make_unique<SegmentContact>(c.k_c, c.W, box, ch3, p_.parallel_contacts,
-                                                    same_cell_gap(c.W, c.l0()));
-    contact_ = contact.get();
-    terms_.push_back(std::move(contact));
-    if (p_.bending_limiter && !ch3 && c.N >= 3) {
-      auto limiter = std::make_unique<BendingLimiter>(c.k_c, limiter_reach(c.W, c.l0()));
-      limiter_ = limiter.get();
-      terms_.push_back(std::move(limiter));
-    }
+    : p_(params), drag_(params.cell.zeta_t(), params.cell.zeta_n(), params.restriction.drag_ratio) {
+  for (const ForceLaw* law : force_laws()) {
+    if (!law->needed(p_)) continue;
+    std::unique_ptr<ForceTerm> term = law->make(p_);
+    if (!term) continue;  // a mobility rule (LateralRestriction)
+    grid_needed_ |= term->needs_grid();
+    terms_.push_back(std::move(term));
   }
 }
 
@@ -48,18 +27,18 @@ void Model::prepare(const Population& pop, const Positions& r) {
   const auto n = r.rows();
   if (F_.rows() != n) {
     F_.resize(n, 2);
-    frames_.t.resize(n, 2);
-    frames_.n.resize(n, 2);
+    axes_.t.resize(n, 2);
+    axes_.n.resize(n, 2);
   }
-  if (contacts_) grid_.build(pop, r, p_.cell.W, p_.domain.periodic ? p_.domain.side : 0.0);
+  if (grid_needed_) grid_.build(pop, r, p_.cell.W, p_.domain.periodic ? p_.domain.side : 0.0);
   ++evaluations_;
 }
 
 void Model::accumulate(const Population& pop, const Positions& r, int first, int last) {
   const int N = pop.N;
-  compute_frames(pop, r, first, last, frames_, p_.rules);
+  compute_body_axes(pop, r, first, last, axes_, p_.rules);
   F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
-  const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+  const ForceContext ctx = context(pop, r);
   for (const auto& t : terms_) t->add(ctx, first, last, F_);
 }
 
@@ -79,26 +58,27 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
   for (int b = 0; b < blocks; ++b) {
     const int first = b * kBlock, last = std::min(cells, first + kBlock);
     accumulate(pop, r, first, last);
-    drag_.velocity(frames_, F_, first * N, last * N, v, &pop.restricted);
+    drag_.velocity(axes_, F_, first * N, last * N, v, &pop.restricted);
   }
 }
 
 std::vector<double> Model::segment_energy(const Population& pop, const Positions& r) {
   std::vector<double> out(static_cast<size_t>(pop.cells()) * (pop.N - 1), 0.0);
-  if (!contact_) return out;
   prepare(pop, r);
-  const ForceContext ctx{pop, r, frames_, &grid_};
+  const ForceContext ctx = context(pop, r);
   const int cells = pop.cells();
   const int blocks = (cells + kBlock - 1) / kBlock;
+  for (const auto& t : terms_) {
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
-  for (int b = 0; b < blocks; ++b) contact_->segment_energy(ctx, b * kBlock, std::min(cells, (b + 1) * kBlock), out);
+    for (int b = 0; b < blocks; ++b) t->segment_energy(ctx, b * kBlock, std::min(cells, (b + 1) * kBlock), out);
+  }
   return out;
 }
 
 std::string Model::dominant_term(const Population& pop, const Positions& r, int cell) {
   prepare(pop, r);
-  compute_frames(pop, r, cell, cell + 1, frames_, p_.rules);
-  const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+  compute_body_axes(pop, r, cell, cell + 1, axes_, p_.rules);
+  const ForceContext ctx = context(pop, r);
   std::string best = "none";
   double best_f = -1;
   for (const auto& t : terms_) {
@@ -127,23 +107,19 @@ void Model::forces(const Population& pop, const Positions& r, Positions& F) {
 void Model::engine_forces(const Population& pop, const Positions& r, Positions& F_engine) {
   prepare(pop, r);
   const int cells = pop.cells();
-  compute_frames(pop, r, 0, cells, frames_, p_.rules);
+  compute_body_axes(pop, r, 0, cells, axes_, p_.rules);
   F_engine = Positions::Zero(r.rows(), 2);
-  const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+  const ForceContext ctx = context(pop, r);
   for (size_t k = 0; k < terms_.size(); ++k)
     if (terms_[k]->engine()) terms_[k]->add(ctx, 0, cells, F_engine);
 }
 
 EnergyTerms Model::potential_energy(const Population& pop, const Positions& r) {
-  const int cells = pop.cells();
+  prepare(pop, r);
+  const ForceContext ctx = context(pop, r);
   EnergyTerms e;
-  e.linear = linear_->energy(pop, r, 0, cells);
-  if (angular_) e.angular = angular_->energy(pop, r, 0, cells);
-  if (contact_) {
-    const std::vector<double> seg = segment_energy(pop, r);
-    for (double x : seg) e.contact += x;  // fixed order: the same sum for any thread count
-  }
-  if (limiter_) e.limiter = limiter_->energy(pop, r, 0, cells);
+  for (const auto& t : terms_)
+    if (const auto E = t->energy(ctx, 0, pop.cells())) e.terms.emplace_back(t->name(), *E);
   return e;
 }
 
@@ -162,13 +138,13 @@ Model::Power Model::power(const Population& pop, const Positions& r) {
   for (int b = 0; b < blocks; ++b) {
     const int first = b * kBlock, last = std::min(cells, first + kBlock);
     const Eigen::Index r0 = static_cast<Eigen::Index>(first) * N, rows = static_cast<Eigen::Index>(last - first) * N;
-    compute_frames(pop, r, first, last, frames_, p_.rules);
+    compute_body_axes(pop, r, first, last, axes_, p_.rules);
     Fe_.middleRows(r0, rows).setZero();
     Fc_.middleRows(r0, rows).setZero();
-    const ForceContext ctx{pop, r, frames_, contacts_ ? &grid_ : nullptr};
+    const ForceContext ctx = context(pop, r);
     for (size_t k = 0; k < terms_.size(); ++k) terms_[k]->add(ctx, first, last, terms_[k]->engine() ? Fe_ : Fc_);
     F_.middleRows(r0, rows) = Fe_.middleRows(r0, rows) + Fc_.middleRows(r0, rows);
-    drag_.velocity(frames_, F_, first * N, last * N, v_, &pop.restricted);
+    drag_.velocity(axes_, F_, first * N, last * N, v_, &pop.restricted);
     std::array<double, 3> s{0, 0, 0};
     for (Eigen::Index p = r0; p < r0 + rows; ++p) {
       s[0] += Fe_.row(p).dot(v_.row(p));

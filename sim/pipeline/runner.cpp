@@ -81,7 +81,7 @@ std::string summary_json(const Scenario& s, const ModelParams& m, const RunResul
 }
 
 RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
-  const ModelParams m = resolve_model(s);
+  const ModelParams& m = s.model;
   RunResult result;
   std::unique_ptr<Simulation> sim;
   std::unique_ptr<TrajectoryWriter> writer;

@@ -1,19 +1,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "myxo/calibration.hpp"
 #include "myxo/csv_cells.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/init.hpp"
 #include "myxo/pipeline.hpp"
 
 namespace myxo {
-
-ModelParams resolve_model(const Scenario& s) {
-  ModelParams m = s.model;
-  if (s.bending_B > 0) m.cell.k_a = angular_stiffness_for_bending(m.cell, s.bending_B);
-  return m;
-}
 
 Population initial_population(const Scenario& s, const ModelParams& m) {
   // The initial configuration draws from its own stream, so the run's stream

@@ -1,5 +1,4 @@
 #include "myxo/simulation.hpp"
-#include "myxo/segment.hpp"
 
 #include <omp.h>
 
@@ -16,12 +15,13 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
       reversals_(params.reversal),
       rng_(seed),
       threads_(threads > 0 ? threads : omp_get_max_threads()) {
+  if (lateral_restriction_law().needed(params_)) restriction_ = std::make_unique<LateralRestriction>(params_.restriction);
   if (pop_.N != params.cell.N)
     throw std::invalid_argument("initial population has " + std::to_string(pop_.N) +
                                 " particles per cell, the model " + std::to_string(params.cell.N));
   wrap_cells_into_box(pop_, params.domain.periodic ? params.domain.side : 0.0);
   reversals_.initialise(pop_, 0.0, rng_);
-  if (params_.restriction.enabled) update_restriction();
+  if (restriction_) update_restriction();
 }
 
 void Simulation::advance_to(double t_end, const std::function<void(double)>& progress) {
@@ -70,7 +70,7 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
     const int reversed = reversals_.apply(pop_, t_, rng_);
     bool changed = reversed > 0;
     reversal_count_ += reversed;
-    if (params_.restriction.enabled) changed |= update_restriction();
+    if (restriction_) changed |= update_restriction();
     if (changed) integrator_->reset();  // the right-hand side changed: cached derivatives are stale
     continues_ = !changed;
     wrap_cells_into_box(pop_, box);  // whole-cell shifts: a symmetry of the equations
@@ -138,31 +138,8 @@ void Simulation::fail(const Positions& before, const std::string& why, int cell)
 }
 
 bool Simulation::update_restriction() {
-  const RestrictionParams& rp = params_.restriction;
-  const int N = pop_.N;
-  if (pop_.restricted.size() != static_cast<size_t>(pop_.particles())) pop_.restricted.assign(pop_.particles(), 0);
   model_.forces(pop_, pop_.r, forces_);
-  const Frames& fr = model_.frames();
-  bool changed = false;
-  for (int c = 0; c < pop_.cells(); ++c) {
-    // Particles released by a bend past alpha_c: all three of each such angular spring.
-    std::vector<uint8_t> bent(N, 0);
-    for (int i = 0; i + 2 < N; ++i) {
-      const Eigen::Vector2d l1 = pop_.r.row(c * N + i + 1) - pop_.r.row(c * N + i);
-      const Eigen::Vector2d l2 = pop_.r.row(c * N + i + 2) - pop_.r.row(c * N + i + 1);
-      const double alpha = std::abs(signed_angle(l1, l2));
-      if (alpha > rp.alpha_c) bent[i] = bent[i + 1] = bent[i + 2] = 1;
-    }
-    for (int i = 0; i < N; ++i) {
-      const int p = c * N + i;
-      const int from_lead = pop_.ke[c] > 0 ? i : N - 1 - i;  // 0 at the leading pole
-      const double fn = std::abs(fr.n.row(p).dot(forces_.row(p)));
-      const uint8_t r = from_lead >= rp.free_tip && !bent[i] && !(fn > rp.F_c);
-      changed |= pop_.restricted[p] != r;
-      pop_.restricted[p] = r;
-    }
-  }
-  return changed;
+  return restriction_->update(pop_, forces_, model_.axes());
 }
 
 RunStats Simulation::stats() const {

@@ -1,6 +1,7 @@
 #pragma once
 // Model parameters, all SI. Defaults are thesis Table 2.1 (Chapter 2).
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace myxo {
@@ -73,10 +74,16 @@ struct ModelParams {
   DomainParams domain;
   SolverParams solver;
   bool contacts = true;         // segment-segment collisions between and within cells
-  bool bending_limiter = true;  // Chapter 2 r_i / r_{i+2} limiter (ignored with Chapter 3 rules)
+  // Chapter 2 r_i / r_{i+2} limiter (ignored with Chapter 3 rules); its own switch (D25: a
+  // scenario that does not set it gets contacts.enabled).
+  bool bending_limiter = true;
   ParallelContacts parallel_contacts = ParallelContacts::Thesis;
   Rules rules = Rules::Chapter2;
   RestrictionParams restriction;
+  // SI values of force-law keys that have no field above, by dotted key: cell.bending (B, J*m,
+  // present only when the scenario gave it) and the keys of laws that keep their own parameters.
+  // Each law's file reads its own entries (force_law.hpp).
+  std::map<std::string, double> law_values;
 
   double max_step() const {
     return solver.max_step > 0 ? solver.max_step : cell.W / (4.0 * cell.v_b);

@@ -1,15 +1,31 @@
 #pragma once
-// The right-hand side of thesis Eq. 2.1: positions -> forces -> velocities.
-// Holds the enabled force terms (a disabled term is not constructed and costs
-// nothing) and the broad phase. Work is spread over OpenMP threads by blocks of
-// whole cells; every cell's sum is computed in a fixed order, so the result is
-// bit-identical for any thread count.
+// The right-hand side of thesis Eq. 2.1, the equation of motion of every particle i:
+//
+//   dr_i/dt = M_i F_i,   F_i = sum over the scene's force terms of F_i^term(r)
+//
+//   F^term  LinearSpring        k^l (|l| - l0) l/|l| along each spring          laws/linear_spring
+//           AngularSpring       k^a alpha torques on each bend                  laws/angular_spring
+//           DistributedEngine   F^e/N t_i on every particle         (or)        laws/engines
+//           RearEngine          F^e t on the trailing particle                  laws/engines
+//           SegmentContact      k^c (W - d) between touching segments           laws/segment_contact
+//           BendingLimiter      k^c (reach - d) between r_i and r_{i+2}         laws/bending_limiter
+//   M_i     AnisotropicDrag     t t^T / zeta^t + n n^T / zeta^n                 anisotropic_drag
+//           (LateralRestriction: zeta^n -> drag_ratio zeta^t on restricted particles, set
+//            between steps from F; laws/lateral_restriction)
+//   t_i, n_i                    body axes (Chapter 2 or 3 tangent)              body_axes
+//
+// The terms are the registered force laws (force_law.hpp, laws.def) whose leave-out rule says the
+// scene needs them, in registration order: a term the scene does not need is not constructed and
+// costs nothing, and the broad phase (NeighbourGrid) is built only when a term reads it. Work is
+// spread over OpenMP threads by blocks of whole cells; every cell's sum is computed in a fixed
+// order, so the result is bit-identical for any thread count.
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "myxo/anisotropic_drag.hpp"
 #include "myxo/energy.hpp"
-#include "myxo/forces.hpp"
+#include "myxo/force_law.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/params.hpp"
 
@@ -28,8 +44,7 @@ class Model {
   std::vector<double> segment_energy(const Population& pop, const Positions& r);
 
   // For the overdamped power balance (myxo/power_balance.hpp). The forces split into the engine
-  // term F^e and the conservative terms F^c = -grad E (springs, angular springs, contacts,
-  // bending limiter).
+  // terms F^e (ForceTerm::engine) and the conservative terms F^c = -grad E.
   // Engine forces alone at r (N).
   void engine_forces(const Population& pop, const Positions& r, Positions& F_engine);
   // Potential energy E of the conservative terms at r, by term (J).
@@ -52,7 +67,7 @@ class Model {
   // (the angular spring's force flips sign at alpha = +-pi). Never met at the thesis's strains.
   bool degenerate_geometry(const Population& pop, const Positions& r) const;
   // Tangents and normals of the last evaluation.
-  const Frames& frames() const { return frames_; }
+  const BodyAxes& axes() const { return axes_; }
 
   const ModelParams& params() const { return p_; }
   std::vector<std::string> term_names() const;
@@ -61,19 +76,16 @@ class Model {
  private:
   void prepare(const Population& pop, const Positions& r);
   void accumulate(const Population& pop, const Positions& r, int first, int last);
+  ForceContext context(const Population& pop, const Positions& r) const {
+    return {pop, r, axes_, grid_needed_ ? &grid_ : nullptr};
+  }
 
   ModelParams p_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
   AnisotropicDrag drag_;
-  bool contacts_;
-  // Owned by terms_; nullptr when the scene leaves the term out. potential_energy sums the
-  // energies of the terms that are there.
-  const LinearSpring* linear_ = nullptr;
-  const AngularSpring* angular_ = nullptr;
-  const SegmentContact* contact_ = nullptr;
-  const BendingLimiter* limiter_ = nullptr;
+  bool grid_needed_ = false;  // some term reads the broad phase
   NeighbourGrid grid_;
-  Frames frames_;
+  BodyAxes axes_;
   Positions F_;
   Positions Fe_, Fc_, v_;  // power(): split forces and velocity
   int evaluations_ = 0;

@@ -12,8 +12,6 @@
 
 namespace myxo {
 
-// SI model parameters of a scenario (bending B converted to k^a by the cantilever calibration).
-ModelParams resolve_model(const Scenario& s);
 // The scenario's initial configuration. Throws std::runtime_error naming the file for file inits.
 Population initial_population(const Scenario& s, const ModelParams& m);
 

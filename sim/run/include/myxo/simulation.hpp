@@ -10,6 +10,7 @@
 
 #include "myxo/frame.hpp"
 #include "myxo/integrator.hpp"
+#include "myxo/laws/lateral_restriction.hpp"
 #include "myxo/model.hpp"
 #include "myxo/params.hpp"
 #include "myxo/population.hpp"
@@ -96,6 +97,7 @@ class Simulation final : private OdeSystem {
   Population pop_;
   Model model_;
   std::unique_ptr<Integrator> integrator_;
+  std::unique_ptr<LateralRestriction> restriction_;  // when the scene has lateral restriction
   Reversals reversals_;
   Rng rng_;
   int threads_;

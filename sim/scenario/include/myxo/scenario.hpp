@@ -1,6 +1,7 @@
 #pragma once
 // A scenario: everything one run needs, read from a TOML file (user units) and
-// converted to SI here. Bad input throws ScenarioError with a one-line message
+// converted to SI here (the one place user units become SI: the factors are the keys' units,
+// myxo/keys.hpp). Bad input throws ScenarioError with a one-line message
 // naming the file, the key and the allowed range.
 #include <cmath>
 #include <cstdint>
@@ -59,15 +60,11 @@ struct Scenario {
   std::string name;         // file stem, e.g. "movie-2.6"
   std::string description;  // one line, shown by `myxo list`
   std::string source;       // path of the file it was read from ("" for built-in)
-  ModelParams model;
+  ModelParams model;  // SI, ready to run (cell.bending already converted to k^a by its law)
   InitParams init;
   OutputParams output;
   uint64_t seed = 1;
   int threads = 0;  // 0: all cores
-  // Bending stiffness B the file asked for (cell.bending), J*m; 0 if the file
-  // gave cell.k_angular instead. The caller converts B to model.cell.k_a with
-  // angular_stiffness_for_bending (calibration.hpp) before running.
-  double bending_B = 0;
   // The scenario's TOML table after all overrides (init.file made absolute),
   // serialised: exactly what was run. Parsing it again gives this Scenario.
   std::string resolved_toml;
@@ -90,7 +87,10 @@ void validate(const Scenario& s);
 // The directory holding the shipped scenarios (set at build time, overridable
 // by the MYXO_SCENARIOS environment variable).
 std::string scenarios_dir();
-// Every key the scenario schema knows, dotted ("cell.speed"), in schema order.
+// Every key the scenario schema knows, dotted ("cell.speed"), in schema order: the core's, then
+// each registered force law's.
 std::vector<std::string> scenario_keys();
+// The key tables of docs/SCENARIOS.md (Markdown, one table per section), from the schema.
+std::string scenario_keys_markdown();
 
 }  // namespace myxo

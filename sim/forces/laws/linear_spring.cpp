@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "myxo/forces.hpp"
+#include "myxo/laws/linear_spring.hpp"
 
 namespace myxo {
 
@@ -47,6 +47,38 @@ void LinearSpring::add(const ForceContext& ctx, int first, int last, Positions& 
     for (int i = 0; i + 1 < N; ++i)
       if (!((ctx.r.row(c * N + i + 1) - ctx.r.row(c * N + i)).norm() > 0))
         push_zero_length(ctx.r, c * N, N, i, k_ * l0_, F);
+}
+
+std::optional<double> LinearSpring::energy(const ForceContext& ctx, int first, int last) const {
+  const int N = ctx.pop.N;
+  double e = 0;
+  for (int c = first; c < last; ++c)
+    for (int i = 0; i + 1 < N; ++i) {
+      const int a = c * N + i;
+      const double stretch = (ctx.r.row(a + 1) - ctx.r.row(a)).norm() - l0_;
+      e += 0.5 * k_ * stretch * stretch;
+    }
+  return e;
+}
+
+namespace {
+struct Law final : ForceLaw {
+  const char* name() const override { return "LinearSpring"; }
+  std::vector<Key<ModelParams>> keys() const override {
+    return {real_key<ModelParams>("cell.k_linear", unit::N_per_m, Range::positive(),
+                                  [](ModelParams& m) -> double& { return m.cell.k_l; }, "Table 2.1",
+                                  "linear spring stiffness k^l")};
+  }
+  bool needed(const ModelParams&) const override { return true; }
+  std::unique_ptr<ForceTerm> make(const ModelParams& m) const override {
+    return std::make_unique<LinearSpring>(m.cell.k_l, m.cell.l0());
+  }
+};
+}  // namespace
+
+const ForceLaw& linear_spring_law() {
+  static const Law law;
+  return law;
 }
 
 }  // namespace myxo

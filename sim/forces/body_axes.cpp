@@ -1,10 +1,11 @@
 #include <cmath>
 
-#include "myxo/forces.hpp"
+#include "myxo/body_axes.hpp"
 
 namespace myxo {
 
-void compute_frames(const Population& pop, const Positions& r, int first, int last, Frames& out, Rules rules) {
+void compute_body_axes(const Population& pop, const Positions& r, int first, int last, BodyAxes& out,
+                       Rules rules) {
   const bool front = rules == Rules::Chapter3;
   const int N = pop.N;
   for (int c = first; c < last; ++c) {
@@ -30,16 +31,6 @@ void compute_frames(const Population& pop, const Positions& r, int first, int la
       out.t.row(p) = dir;
       out.n.row(p) = Eigen::Vector2d(-dir.y(), dir.x());
     }
-  }
-}
-
-void AnisotropicDrag::velocity(const Frames& fr, const Positions& F, int row_first, int row_last, Positions& v,
-                               const std::vector<uint8_t>* restricted) const {
-  const bool any = restricted && !restricted->empty();
-  for (int p = row_first; p < row_last; ++p) {
-    const double ft = fr.t.row(p).dot(F.row(p)), fn = fr.n.row(p).dot(F.row(p));
-    const double inv_n = any && (*restricted)[p] ? inv_restricted_ : inv_n_;
-    v.row(p) = (ft * inv_t_) * fr.t.row(p) + (fn * inv_n) * fr.n.row(p);
   }
 }
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "myxo/forces.hpp"
+#include "myxo/laws/segment_contact.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/segment.hpp"
 
@@ -12,8 +12,6 @@ int same_cell_gap(double W, double l0) {
   if (!(l0 > 0)) return 2;
   return std::max(2, 1 + static_cast<int>(std::ceil(W / l0 - 1e-9)));  // l0 = W within rounding: 2
 }
-
-double limiter_reach(double W, double l0) { return l0 < W * (1 - 1e-9) ? l0 : W; }
 
 // Each cell gathers the contact forces on its own segment ends, so a pair is
 // evaluated once from each side. The pair is always solved in a canonical
@@ -133,7 +131,7 @@ void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions
     add_forces<false>(ctx, first, last, F);
 }
 
-void SegmentContact::segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const {
+bool SegmentContact::segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const {
   for (int c = first; c < last; ++c) {
     for_each_contact(ctx, c, [&](int s, int, bool, const ClosestPoints& cp, const Eigen::Vector2d&,
                                  const Eigen::Vector2d&, const Eigen::Vector2d&, const Eigen::Vector2d&) {
@@ -141,6 +139,49 @@ void SegmentContact::segment_energy(const ForceContext& ctx, int first, int last
       out[s] += 0.25 * k_ * overlap * overlap;  // half of (1/2) k^c (W - d)^2
     });
   }
+  return true;
+}
+
+std::optional<double> SegmentContact::energy(const ForceContext& ctx, int first, int last) const {
+  std::vector<double> seg(static_cast<size_t>(ctx.pop.cells()) * (ctx.pop.N - 1), 0.0);
+  segment_energy(ctx, first, last, seg);
+  double e = 0;
+  for (double x : seg) e += x;  // fixed order
+  return e;
+}
+
+namespace {
+struct Law final : ForceLaw {
+  const char* name() const override { return "SegmentContact"; }
+  std::vector<Key<ModelParams>> keys() const override {
+    return {
+        real_key<ModelParams>("cell.k_contact", unit::N_per_m, Range::positive(),
+                              [](ModelParams& m) -> double& { return m.cell.k_c; }, "Table 2.1, 3.2, 4.2",
+                              "collision stiffness k^c (also the bending limiter's)"),
+        bool_key<ModelParams>("contacts.enabled", [](ModelParams& m) -> bool& { return m.contacts; }, "2.2",
+                              "segment-segment collisions between and within cells"),
+        choice_key<ModelParams>(
+            "contacts.parallel", {"thesis", "interval"},
+            [](const ModelParams& m) { return m.parallel_contacts == ParallelContacts::Interval ? "interval" : "thesis"; },
+            [](ModelParams& m, const std::string& v) {
+              m.parallel_contacts = v == "interval" ? ParallelContacts::Interval : ParallelContacts::Thesis;
+            },
+            "", "where the force acts on nearly parallel segments (docs/MODEL.md D20)"),
+    };
+  }
+  bool needed(const ModelParams& m) const override { return m.contacts; }
+  std::unique_ptr<ForceTerm> make(const ModelParams& m) const override {
+    const CellParams& c = m.cell;
+    return std::make_unique<SegmentContact>(c.k_c, c.W, m.domain.periodic ? m.domain.side : 0.0,
+                                            m.rules == Rules::Chapter3, m.parallel_contacts,
+                                            same_cell_gap(c.W, c.l0()));
+  }
+};
+}  // namespace
+
+const ForceLaw& segment_contact_law() {
+  static const Law law;
+  return law;
 }
 
 }  // namespace myxo

@@ -1,0 +1,89 @@
+#pragma once
+// The force-law registry. A force law is one unit, registered by name in sim/forces/laws.def
+// (one line), living in its own file in sim/forces/laws/. It owns:
+//   - its scenario keys (unit, default, allowed range, thesis reference: written once),
+//   - the conversion from user units beyond a unit factor (B -> k^a for the angular spring),
+//   - the rule that decides whether a scene needs it (a scene that does not is not charged),
+//   - its construction, its forces and, where it is conservative, its energy,
+//   - its entry in summary.json's "parameters" (the SI values of its keys).
+// Model (model.hpp), the scenario schema, docs/SCENARIOS.md's key tables (checked by
+// test_scenario), the energies and summary.json all come from here.
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "myxo/body_axes.hpp"
+#include "myxo/keys.hpp"
+#include "myxo/params.hpp"
+#include "myxo/population.hpp"
+
+namespace myxo {
+
+class NeighbourGrid;
+
+// What a force term may read while it adds forces.
+struct ForceContext {
+  const Population& pop;     // topology, engine directions
+  const Positions& r;        // positions being evaluated (an integrator stage)
+  const BodyAxes& axes;      // tangents and normals at r
+  const NeighbourGrid* grid; // broad phase, built at r (nullptr if no term needs it)
+};
+
+// One constructed force term of a scene. Terms are evaluated cell by cell: a term writes only
+// the rows of the cells it is asked for, so cells can be spread over threads without racing and
+// the sum is the same bit for bit whatever the thread count.
+class ForceTerm {
+ public:
+  virtual ~ForceTerm() = default;
+  virtual std::string name() const = 0;
+  // Adds the forces (N) on the particles of cells [first, last) to F.
+  virtual void add(const ForceContext& ctx, int first, int last, Positions& F) const = 0;
+  // An engine term (F^e of the power balance) rather than a conservative one (F^c = -grad E).
+  virtual bool engine() const { return false; }
+  // Conservative terms: the potential energy (J) over cells [first, last), whose gradient the
+  // forces are minus. nullopt for terms with no energy (engines).
+  virtual std::optional<double> energy(const ForceContext& /*ctx*/, int /*first*/, int /*last*/) const {
+    return std::nullopt;
+  }
+  // Strain energy per segment (J) of cells [first, last) added to out (cells*(N-1) entries):
+  // terms that have one (SegmentContact, thesis 5.2) return true.
+  virtual bool segment_energy(const ForceContext& /*ctx*/, int /*first*/, int /*last*/,
+                              std::vector<double>& /*out*/) const {
+    return false;
+  }
+  // Whether add() reads ctx.grid (the broad phase is built only when some term does).
+  virtual bool needs_grid() const { return false; }
+};
+
+// A key's problem found by a law's conversion: the reader adds the file and the allowed text.
+struct KeyError : std::runtime_error {
+  KeyError(std::string key_, const std::string& problem) : std::runtime_error(problem), key(std::move(key_)) {}
+  std::string key;
+};
+
+class ForceLaw {
+ public:
+  virtual ~ForceLaw() = default;
+  virtual const char* name() const = 0;  // the thesis's name: "LinearSpring"
+  // The scenario keys it owns (in ModelParams, SI).
+  virtual std::vector<Key<ModelParams>> keys() const { return {}; }
+  // After the keys are read (`given`: the dotted keys the scenario set): conversions and checks
+  // that need more than one key. Throws KeyError.
+  virtual void convert(ModelParams& /*m*/, const std::set<std::string>& /*given*/) const {}
+  // Whether a scene with these parameters needs the law (else it is not constructed).
+  virtual bool needed(const ModelParams& m) const = 0;
+  // The force term; nullptr for laws that act on the mobility instead (LateralRestriction).
+  virtual std::unique_ptr<ForceTerm> make(const ModelParams& m) const = 0;
+};
+
+// Every registered law, in registration order (which is the order forces are summed in).
+const std::vector<const ForceLaw*>& force_laws();
+// Laws that other stages ask about directly (the Simulation applies the restriction).
+const ForceLaw& lateral_restriction_law();
+// The law of that name, or nullptr.
+const ForceLaw* find_force_law(const std::string& name);
+
+}  // namespace myxo

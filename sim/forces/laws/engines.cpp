@@ -1,0 +1,39 @@
+#include "myxo/laws/engines.hpp"
+
+namespace myxo {
+
+void DistributedEngine::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  const int N = ctx.pop.N;
+  const double f = F_ / N;
+  for (int p = first * N; p < last * N; ++p) F.row(p) += f * ctx.axes.t.row(p);
+}
+
+void RearEngine::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  for (int c = first; c < last; ++c) {
+    const int p = ctx.pop.row(c, ctx.pop.trail(c));
+    F.row(p) += F_ * ctx.axes.t.row(p);
+  }
+}
+
+namespace {
+template <class Term, EngineKind kKind>
+struct EngineLaw final : ForceLaw {
+  explicit EngineLaw(const char* name) : name_(name) {}
+  const char* name() const override { return name_; }
+  bool needed(const ModelParams& m) const override { return m.cell.engine == kKind; }
+  std::unique_ptr<ForceTerm> make(const ModelParams& m) const override { return std::make_unique<Term>(m.cell.F_e); }
+  const char* name_;
+};
+}  // namespace
+
+const ForceLaw& distributed_engine_law() {
+  static const EngineLaw<DistributedEngine, EngineKind::Distributed> law("DistributedEngine");
+  return law;
+}
+
+const ForceLaw& rear_engine_law() {
+  static const EngineLaw<RearEngine, EngineKind::Rear> law("RearEngine");
+  return law;
+}
+
+}  // namespace myxo
