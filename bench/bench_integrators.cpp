@@ -67,7 +67,7 @@ Scene scene(char which) {
       m.domain.side = 100e-6;
       m.reversal.enabled = true;
       s.name = which == 'c' ? "c_500_rigid" : which == 'd' ? "d_500_flexible" : "e_500_rigid_nocontact";
-      if (which == 'e') m.contacts = m.reversal.enabled = false;
+      if (which == 'e') m.contacts = m.bending_limiter = m.reversal.enabled = false;
       Rng rng(42);
       s.initial = init::random(m.cell, 500, m.domain.side, false, rng);
       s.error_horizon = 5;

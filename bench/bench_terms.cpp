@@ -41,7 +41,7 @@ ModelParams plain(int cells) {
   ModelParams m;  // Table 2.1: distributed engine, k^a = 1e-15 N*m, Chapter 2 tangent
   m.domain.periodic = true;
   m.domain.side = std::sqrt(cells / 5e10);  // 5e6 cm^-2
-  m.contacts = false;                       // and so no bending limiter and no grid
+  m.contacts = m.bending_limiter = false;  // no contacts, no limiter (D25: its own switch), no grid
   m.reversal.enabled = false;
   m.restriction.enabled = false;
   return m;

@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
   render->add_option("--fps", render_fps, "frames per second (default: the stored scenario's)");
   render->add_option("--frame", still, "render the frame nearest this simulated time (min) to a PNG still");
 
+  auto* keys = app.add_subcommand("keys", "every scenario key: unit, default, allowed range, thesis section, owner (Markdown)");
+
   auto* cal = app.add_subcommand("calibrate-bending", "bending stiffness B (J*m) of k^a by the cantilever of thesis 2.2");
   cal->add_option("--ka", ka, "angular spring stiffness k^a (N*m)")->required()->check(CLI::PositiveNumber);
   cal->add_option("--particles", particles, "particles per cell N")->capture_default_str()->check(CLI::Range(3, 100));
@@ -138,6 +140,10 @@ int main(int argc, char** argv) {
       return myxo::cli::cmd_precision(prec_args, prec, prec_out);
     }
     if (*list) return myxo::cli::cmd_list();
+    if (*keys) {
+      std::fputs(myxo::scenario_keys_markdown().c_str(), stdout);
+      return 0;
+    }
   } catch (const myxo::ScenarioError& e) {
     std::fprintf(stderr, "myxo: %s\n", e.what());
     return 2;

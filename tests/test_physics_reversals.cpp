@@ -79,7 +79,7 @@ TEST_CASE("Reversals::draw with sd >> mean: never non-positive, and truncated (r
 TEST_CASE("integrated run, 10 non-interacting cells: reversal after the step with t - t_LR > T_R, "
           "overshoot <= one step, intervals follow normal(mean, sd)") {
   ModelParams m;
-  m.contacts = false;
+  m.contacts = m.bending_limiter = false;
   m.reversal.mean = 20.0;
   m.reversal.sd = 20.0 * 2.1 / 8.8;
   const int cells = 10;
@@ -134,7 +134,7 @@ TEST_CASE("integrated run, 10 non-interacting cells: reversal after the step wit
 
 TEST_CASE("reversals disabled: no cell ever reverses") {
   ModelParams m;
-  m.contacts = false;
+  m.contacts = m.bending_limiter = false;
   m.reversal.enabled = false;
   m.reversal.mean = 5.0;  // would reverse several times in the run if enabled
   m.reversal.sd = 1.0;

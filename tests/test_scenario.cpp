@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "myxo/force_law.hpp"
+#include "myxo/model.hpp"
 #include "myxo/scenario.hpp"
 #include "myxo/units.hpp"
 
@@ -446,6 +448,46 @@ TEST_CASE("scenario: docs/SCENARIOS.md documents every key") {
     CAPTURE(k);
     CHECK(contains(doc, "`" + k + "`"));
   }
+  // The key tables are the schema's, verbatim (regenerate with `myxo keys`).
+  const std::string begin = "<!-- begin generated key tables: myxo keys -->\n", end = "<!-- end generated key tables -->";
+  const auto b = doc.find(begin), e = doc.find(end);
+  REQUIRE(b != std::string::npos);
+  REQUIRE(e != std::string::npos);
+  CHECK(doc.substr(b + begin.size(), e - b - begin.size()) == scenario_keys_markdown());
+}
+
+TEST_CASE("scenario: every force law's keys are in the schema, with their unit conversion and range") {
+  const auto keys = scenario_keys();
+  for (const ForceLaw* law : force_laws()) {
+    CAPTURE(law->name());
+    for (const auto& k : law->keys()) CHECK(std::find(keys.begin(), keys.end(), k.path) != keys.end());
+  }
+  CHECK(find_force_law("LateralRestriction") != nullptr);
+  CHECK(find_force_law("NoSuchLaw") == nullptr);
+  // A law's unit converts user units: 150 pN -> 1.5e-10 N; its range gives the error.
+  CHECK(parse_scenario("[restriction]\ncritical_force = 150\n", "x.toml").model.restriction.F_c == 150 * 1e-12);
+  CHECK(error_of("[restriction]\ncritical_angle = 181\n", "x.toml") ==
+        "x.toml: restriction.critical_angle: 181 is out of range; allowed: > 0 and <= 180 degrees");
+  CHECK(parse_scenario("[restriction]\ncritical_angle = 180\n", "x.toml").model.restriction.alpha_c == 180 * M_PI / 180);
+  // B needs a cell that can bend (was an error naming no file or key).
+  CHECK(error_of("[cell]\nparticles = 2\nbending = 1e-23\n", "x.toml") ==
+        "x.toml: cell.bending: needs cell.particles >= 3 (a cell of 2 particles cannot bend); allowed: > 0 J*m "
+        "(exactly one of cell.bending, cell.k_angular)");
+}
+
+TEST_CASE("scenario: contacts.bending_limiter is a switch of its own, defaulting to contacts.enabled (MODEL.md D25)") {
+  auto terms = [](const std::string& toml) { return Model(parse_scenario(toml, "x.toml").model).term_names(); };
+  auto has = [](const std::vector<std::string>& v, const char* name) {
+    return std::find(v.begin(), v.end(), name) != v.end();
+  };
+  CHECK(has(terms(""), "BendingLimiter"));
+  CHECK(has(terms(""), "SegmentContact"));
+  CHECK_FALSE(has(terms("[contacts]\nenabled = false\n"), "BendingLimiter"));  // as before D25
+  const auto kept = terms("[contacts]\nenabled = false\nbending_limiter = true\n");
+  CHECK(has(kept, "BendingLimiter"));  // was silently removed
+  CHECK_FALSE(has(kept, "SegmentContact"));
+  CHECK_FALSE(has(terms("[contacts]\nbending_limiter = false\n"), "BendingLimiter"));
+  CHECK_FALSE(has(terms("[model]\nrules = \"chapter3\"\n"), "BendingLimiter"));  // Chapter 3: no limiter (3.2)
 }
 
 TEST_CASE("scenario: contacts.parallel selects the contact rule for nearly parallel segments (MODEL.md D20)") {
@@ -469,4 +511,18 @@ TEST_CASE("scenario: contacts.parallel selects the contact rule for nearly paral
   // The resolved table keeps the choice.
   Scenario r = parse_scenario("[contacts]\nparallel = \"interval\"\n", "x.toml");
   CHECK(parse_scenario(r.resolved_toml, "x.toml").model.parallel_contacts == ParallelContacts::Interval);
+}
+
+TEST_CASE("scenario: shipped Chapter 3 scenarios state the Chapter 3 k^c (MODEL.md D26)") {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(shipped_dir())) {
+    const std::string stem = e.path().stem().string();
+    if (stem.rfind("movie-3.", 0) != 0) continue;
+    CAPTURE(stem);
+    const Scenario s = load_scenario(e.path().string());
+    CHECK(s.model.rules == Rules::Chapter3);
+    CHECK(s.model.cell.k_c == 6e-4);  // Table 2.1, as 3.2 says ("the same as in Chapter 2"), not 5.2's 0.01
+    ++n;
+  }
+  CHECK(n >= 3);
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "myxo/analysis.hpp"
+#include "myxo/force_law.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/init.hpp"
 #include "myxo/pipeline.hpp"
@@ -29,8 +30,20 @@ TrajectoryMeta make_meta(const Scenario& s, const ModelParams& m, int cells, con
   return meta;
 }
 
+// A key's SI value as JSON (null when unset).
+nlohmann::json key_json(const std::optional<KeyValue>& v) {
+  if (!v) return nullptr;
+  return std::visit([](const auto& x) { return nlohmann::json(x); }, *v);
+}
+
 nlohmann::json params_json(const ModelParams& m) {
   const CellParams& c = m.cell;
+  nlohmann::json laws = nlohmann::json::object();  // every registered law: needed, and its keys' SI values
+  for (const ForceLaw* law : force_laws()) {
+    nlohmann::json keys = nlohmann::json::object();
+    for (const Key<ModelParams>& k : law->keys()) keys[k.path] = key_json(k.get(m));
+    laws[law->name()] = {{"needed", law->needed(m)}, {"keys", keys}};
+  }
   return {
       {"units", "SI (m, s, N)"},
       {"cell", {{"L", c.L}, {"W", c.W}, {"N", c.N}, {"l0", c.l0()}, {"k_l", c.k_l}, {"k_a", c.k_a},
@@ -38,9 +51,15 @@ nlohmann::json params_json(const ModelParams& m) {
                 {"engine", c.engine == EngineKind::Rear ? "rear" : "distributed"}}},
       {"reversal", {{"enabled", m.reversal.enabled}, {"mean", m.reversal.mean}, {"sd", m.reversal.sd}}},
       {"domain", {{"periodic", m.domain.periodic}, {"side", m.domain.side}}},
-      {"contacts", {{"enabled", m.contacts}, {"bending_limiter", m.bending_limiter}}},
+      {"rules", m.rules == Rules::Chapter3 ? "chapter3" : "chapter2"},
+      {"contacts", {{"enabled", m.contacts}, {"bending_limiter", m.bending_limiter},
+                    {"parallel", m.parallel_contacts == ParallelContacts::Interval ? "interval" : "thesis"}}},
+      {"restriction", {{"enabled", m.restriction.enabled}, {"free_tip", m.restriction.free_tip},
+                       {"drag_ratio", m.restriction.drag_ratio}, {"F_c", m.restriction.F_c},
+                       {"alpha_c", m.restriction.alpha_c}}},
       {"solver", {{"integrator", m.solver.integrator}, {"atol", m.solver.atol}, {"max_step", m.max_step()},
                   {"initial_step", m.solver.initial_step}, {"min_step", m.solver.min_step}}},
+      {"force_laws", laws},
   };
 }
 

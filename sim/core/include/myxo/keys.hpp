@@ -82,7 +82,8 @@ inline std::string format_number(double v) {  // %g
 }
 
 inline std::string range_text(const Range& r, const char* unit_name, KeyType /*type*/) {
-  const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
+  // Bounds at the integer limits only guard a conversion: not worth printing.
+  const bool lo = std::isfinite(r.lo) && r.lo > -2147483647.0, hi = std::isfinite(r.hi) && r.hi < 2147483647.0;
   std::string s;
   if (lo && hi && !r.lo_open && !r.hi_open)
     s = format_number(r.lo) + " .. " + format_number(r.hi);
