@@ -45,7 +45,7 @@ std::string Dopri5::advice() const {
 }
 
 Dopri5::Dopri5(double atol, double max_step, double initial_step, double min_step)
-    : atol_(atol), max_step_(max_step), min_step_(min_step) {
+    : ctl_("Dormand-Prince", atol, max_step, min_step, 5) {
   h_ = std::min(initial_step, max_step);
 }
 
@@ -58,17 +58,9 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     ++stats_.rhs_evaluations;
     fsal_valid_ = true;
   }
-  double h = std::min({h_, max_step_, h_max});
-  bool last_rejected = false;
+  double h = ctl_.first_attempt(h_, h_max);
   for (;;) {
-    // Below the floor only by error control: a last step clipped to the end time may be shorter.
-    if (h < min_step_ && h < h_max) {
-      std::ostringstream msg;
-      msg << "Dormand-Prince step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
-      // After a rejection ytmp_ holds that attempt's error estimate: the row behind the collapse.
-      note_failure(last_rejected ? &ytmp_ : nullptr, last_rejected ? &ynew_ : nullptr);
-      throw IntegrationError(msg.str());
-    }
+    ctl_.check_floor(h, h_max, t, failed_row_);
     ytmp_ = y + h * a21 * k1_;
     sys.rhs(t + c2 * h, ytmp_, k2_);
     ytmp_ = y + h * (a31 * k1_ + a32 * k2_);
@@ -85,29 +77,17 @@ double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
     // Stiffness estimate (Hairer's DOPRI5): k7 and k6 are f at t+h at y_new and at
     // the stage-6 point, so h |lambda| ~ h ||k7 - k6|| / ||y_new - y_stage6||.
     const double st_num = (k7_ - k6_).squaredNorm(), st_den = (ynew_ - ytmp_).squaredNorm();
+    // The error estimate goes to ytmp_ (the stage-6 point is no longer needed).
     ytmp_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
-    const double err = ytmp_.cwiseAbs().maxCoeff() / atol_;
-    // maxCoeff may skip NaN entries: the new state is checked as well.
-    const bool finite = std::isfinite(err) && ynew_.allFinite();
-    if (finite && err <= 1.0) {
-      ++stats_.accepted;
-      max_accepted_err_ = std::max(max_accepted_err_, err);
+    if (ctl_.judge(ytmp_, ynew_)) {
+      h_ = ctl_.accept(h, stats_);
       detect_stiffness(st_den > 0 ? h * std::sqrt(st_num / st_den) : 0.0, t + h);
       t += h;
       y.swap(ynew_);
       k1_.swap(k7_);
-      // Step size for next time (Hairer's safety factor 0.9, growth at most 5x, none after a rejection).
-      double fac = err > 0 ? 0.9 * std::pow(err, -0.2) : 5.0;
-      fac = std::min(last_rejected ? 1.0 : 5.0, std::max(0.2, fac));
-      h_ = std::min(max_step_, h * fac);
       return h;
     }
-    ++stats_.rejected;
-    last_rejected = true;
-    // A non-finite estimate or state is never accepted: shrink hard. (With a finite, small
-    // estimate the ordinary factor would grow h without bound and never reach the floor.)
-    const double fac = finite ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.1;
-    h *= fac;
+    h = ctl_.reject(h, stats_);
   }
 }
 

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 
 namespace myxo {
@@ -57,9 +56,7 @@ const Tableau& tableau() {
 }  // namespace
 
 Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age)
-    : atol_(atol),
-      max_step_(max_step),
-      min_step_(min_step),
+    : ctl_("Rosenbrock", atol, max_step, min_step, 3),
       jac_max_age_(std::max(1, jacobian_max_age)),
       explicit_(atol, max_step, initial_step, min_step) {
   h_ = std::min(initial_step, max_step);
@@ -70,7 +67,7 @@ double Rosenbrock::explicit_step(OdeSystem& sys, double& t, Positions& y, double
   was_explicit_ = true;
   // h_ is the step proposal: the last explicit step's, or what set_next_step() asked for (the
   // driver's shorter retry after a move beyond W/4, a restore).
-  explicit_.set_next_step(std::min(h_, max_step_));
+  explicit_.set_next_step(std::min(h_, ctl_.max_step()));
   const StepStats before = explicit_.stats();
   const auto count = [&] {
     const StepStats& now = explicit_.stats();
@@ -82,7 +79,6 @@ double Rosenbrock::explicit_step(OdeSystem& sys, double& t, Positions& y, double
     const double h = explicit_.step(sys, t, y, h_max);
     count();
     ++stats_.explicit_steps;
-    max_accepted_err_ = std::max(max_accepted_err_, explicit_.max_accepted_error());
     h_ = explicit_.next_step();  // the implicit steps resume from here (and grow 5x per step)
     jac_age_ = -1;               // the Jacobian belonged to the state before
     return h;
@@ -107,7 +103,7 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
   const double* y0 = y.data();
   std::vector<double> delta(static_cast<size_t>(n));
   for (int c = 0; c < blocks_; ++c) {
-    double typ = 1e3 * atol_;
+    double typ = 1e3 * ctl_.atol();
     for (int k = 0; k < nb_; ++k) typ = std::max(typ, std::abs(y0[c * nb_ + k]));
     for (int k = 0; k < nb_; ++k) {
       const int i = c * nb_ + k;
@@ -185,17 +181,9 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
 
   sys.rhs(t, y, f0_);  // stage 1; reused by the Jacobian and by retries after a rejection
   ++stats_.rhs_evaluations;
-  double h = std::min({h_, max_step_, h_max});
-  bool last_rejected = false;
+  double h = ctl_.first_attempt(h_, h_max);
   for (;;) {
-    // Below the floor only by error control: a last step clipped to the end time may be shorter.
-    if (h < min_step_ && h < h_max) {
-      std::ostringstream msg;
-      msg << "Rosenbrock step collapsed to " << h << " s (floor " << min_step_ << " s) at t = " << t << " s";
-      // After a rejection err_ holds that attempt's error estimate: the row behind the collapse.
-      note_failure(last_rejected ? &err_ : nullptr, last_rejected ? &ynew_ : nullptr);
-      throw IntegrationError(msg.str());
-    }
+    ctl_.check_floor(h, h_max, t, failed_row_);
     if (jac_age_ < 0 || jac_age_ >= jac_max_age_) compute_jacobian(sys, t, y);
     if (h != h_factored_) factorize(h);
     const double inv_h = 1.0 / h;
@@ -218,26 +206,17 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
       ynew_ += T.m[i] * u_[i];
       err_ += T.e[i] * u_[i];
     }
-    const double err = err_.cwiseAbs().maxCoeff() / atol_;
-    if (std::isfinite(err) && err <= 1.0 && ynew_.allFinite()) {
-      ++stats_.accepted;
+    if (ctl_.judge(err_, ynew_)) {
+      h_ = ctl_.accept(h, stats_);
       ++jac_age_;
-      max_accepted_err_ = std::max(max_accepted_err_, err);
       t += h;
       y.swap(ynew_);
-      // Embedded solution of order 2: local error ~ h^3.
-      double fac = err > 0 ? 0.9 * std::pow(err, -1.0 / 3.0) : 5.0;
-      fac = std::min(last_rejected ? 1.0 : 5.0, std::max(0.2, fac));
-      h_ = std::min(max_step_, h * fac);
       return h;
     }
-    ++stats_.rejected;
-    last_rejected = true;
-    const bool finite = std::isfinite(err) && ynew_.allFinite();
     // A large error with an old Jacobian may be the Jacobian's fault (the mobility
     // turns with the cell): recompute it. Ordinary accuracy rejections keep it.
-    if (jac_age_ > 0 && (!finite || err > 10.0)) jac_age_ = -1;
-    h *= finite ? std::max(0.2, 0.9 * std::pow(err, -1.0 / 3.0)) : 0.1;
+    if (jac_age_ > 0 && (!ctl_.finite() || ctl_.error() > 10.0)) jac_age_ = -1;
+    h = ctl_.reject(h, stats_);
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 #include "myxo/integrator.hpp"
+#include "myxo/step_controller.hpp"
 
 namespace myxo {
 
@@ -20,15 +21,15 @@ class Dopri5 final : public Integrator {
   std::string advice() const override;
   // Largest scaled error estimate (err/atol) of any accepted step: always finite and <= 1
   // (as Rosenbrock::max_accepted_error).
-  double max_accepted_error() const { return max_accepted_err_; }
+  double max_accepted_error() const { return ctl_.max_accepted_error(); }
 
  private:
-  double atol_, max_step_, min_step_;
+  StepController ctl_;  // order 5: the embedded solution is of order 4
   bool fsal_valid_ = false;
   void detect_stiffness(double h_lambda, double t);
   int stiff_count_ = 0, nonstiff_ = 0;
   bool stiff_detected_ = false;
-  double stiff_time_ = 0, last_h_lambda_ = 0, max_accepted_err_ = 0;
+  double stiff_time_ = 0, last_h_lambda_ = 0;
   Positions k1_, k2_, k3_, k4_, k5_, k6_, k7_, ytmp_, ynew_;
 };
 

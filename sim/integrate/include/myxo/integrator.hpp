@@ -59,10 +59,6 @@ class Integrator {
   const StepStats& stats() const { return stats_; }
 
  protected:
-  // Sets failed_row() from the last rejected attempt's error estimate and new state (same
-  // shape), or to -1 when there was none: called only when a step gives up, so it costs
-  // nothing on accepted or ordinary rejected steps.
-  void note_failure(const Positions* err, const Positions* y_new);
   double h_ = 1e-3;
   StepStats stats_;
   int failed_row_ = -1;
@@ -70,7 +66,8 @@ class Integrator {
 
 // "dopri5": Dormand-Prince 5(4); "rosenbrock": ROS34PW2 Rosenbrock-W (stiff,
 // rosenbrock.hpp). Both: absolute error control (max norm over coordinates <= atol)
-// and the thesis's maximum step. Throws std::invalid_argument for an unknown name.
+// and the thesis's maximum step, by one StepController (step_controller.hpp).
+// Throws std::invalid_argument for an unknown name.
 std::unique_ptr<Integrator> make_integrator(const SolverParams& solver, double max_step);
 
 }  // namespace myxo

@@ -12,10 +12,12 @@
 // leaks into the blocks slightly; the W-method tolerates it. Stage systems
 // (I/(h gamma) - J_c) u = r are solved cell by cell with a dense LU.
 //
-// Error control as Dopri5: max norm over coordinates of (y - y_embedded) <= atol
-// (absolute, m), step at most max_step. A step with a non-finite error estimate
-// or state is never accepted. The system is treated as autonomous (the time
-// argument is passed to rhs but df/dt is neglected): true for the myxo model.
+// Error control as Dopri5, by the same StepController (step_controller.hpp) with the
+// exponent 1/3 of the order-2 embedded solution: max norm over coordinates of
+// (y - y_embedded) <= atol (absolute, m), step at most max_step. A step with a
+// non-finite error estimate or state is never accepted. The system is treated as
+// autonomous (the time argument is passed to rhs but df/dt is neglected): true for
+// the myxo model.
 //
 // Degenerate states (OdeSystem::degenerate: a zero-length spring, a bend of pi) are
 // stepped with the embedded Dormand-Prince instead, with the same tolerance and step
@@ -24,10 +26,12 @@
 // hairpin's spring by 27% (docs/NUMERICS.md). Those steps count in stats().
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <algorithm>
 #include <vector>
 
 #include "myxo/dopri5.hpp"
 #include "myxo/integrator.hpp"
+#include "myxo/step_controller.hpp"
 
 namespace myxo {
 
@@ -49,8 +53,9 @@ class Rosenbrock final : public Integrator {
 
   long jacobian_evaluations() const { return jac_evals_; }
   long factorizations() const { return factorizations_; }
-  // Largest scaled error estimate (err/atol) of any accepted step: always finite and <= 1.
-  double max_accepted_error() const { return max_accepted_err_; }
+  // Largest scaled error estimate (err/atol) of any accepted step, explicit ones included:
+  // always finite and <= 1.
+  double max_accepted_error() const { return std::max(ctl_.max_accepted_error(), explicit_.max_accepted_error()); }
   // Accepted steps taken explicitly because the state was degenerate.
   long explicit_steps() const { return stats_.explicit_steps; }
 
@@ -60,12 +65,11 @@ class Rosenbrock final : public Integrator {
   void solve_in_place(Positions& r);  // r <- (I/(h gamma) - J)^{-1} r, block by block
   double explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max);
 
-  double atol_, max_step_, min_step_;
+  StepController ctl_;  // order 3: the embedded solution is of order 2
   int jac_max_age_;
   int jac_age_ = -1;      // accepted steps since the Jacobian was computed; -1: none
   double h_factored_ = 0; // step the LU factors belong to (0: none)
   long jac_evals_ = 0, factorizations_ = 0;
-  double max_accepted_err_ = 0;
   Dopri5 explicit_;       // for degenerate states
   bool was_explicit_ = false;
 
