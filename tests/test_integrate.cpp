@@ -13,6 +13,7 @@
 #include "myxo/model.hpp"
 #include "myxo/rosenbrock.hpp"
 #include "myxo/simulation.hpp"
+#include "myxo/step_controller.hpp"
 
 using namespace myxo;
 
@@ -281,6 +282,19 @@ TEST_CASE("a NaN in one row only: both integrators stop at the floor and name th
     CHECK_THROWS_AS(integ->step(sys, t, y, 1.0), IntegrationError);
     CHECK(t == 0);
     CHECK(integ->failed_row() == 2);
+  }
+}
+
+TEST_CASE("StepController: next step 0.9 h err^(-1/order), in [h/5, 5h], <= h after a rejection; the floor") {
+  for (const int order : {5, 3}) {
+    StepController ctl("Test", 1.0, 100.0, 1e-3, order);
+    StepStats st;
+    const Positions ok = Positions::Constant(3, 2, std::pow(0.5, order)), big = Eigen::Vector3d(1e9, 2e9, 1e9).asDiagonal() * ok;
+    CHECK((ctl.first_attempt(1.0, 50.0) == 1.0 && ctl.judge(ok, ok) && ctl.accept(1.0, st) == doctest::Approx(1.8)));
+    CHECK((!ctl.judge(big, ok) && ctl.reject(1.0, st) == 0.2 && ctl.judge(ok, ok) && ctl.accept(1.0, st) == 1.0));
+    int row = -1;
+    CHECK_THROWS_WITH_AS(ctl.check_floor(1e-4, 1.0, 0, row), doctest::Contains("Test step collapsed"), IntegrationError);
+    CHECK((row == 1 && st.accepted == 2 && st.rejected == 1 && ctl.max_accepted_error() == std::pow(0.5, order)));
   }
 }
 
