@@ -27,6 +27,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 enable_testing()
 
 add_subdirectory(sim)
+add_subdirectory(tools)
 add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(tests)

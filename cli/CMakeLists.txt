@@ -1,4 +1,4 @@
 # The one executable, `myxo`, with CLI11 subcommands.
 find_package(CLI11 REQUIRED)
 add_executable(myxo main.cpp commands.cpp progress.cpp)
-target_link_libraries(myxo PRIVATE myxo_pipeline myxo_render myxo_analysis CLI11::CLI11)
+target_link_libraries(myxo PRIVATE myxo_tools myxo_pipeline myxo_render myxo_analysis CLI11::CLI11)

@@ -7,7 +7,7 @@ target_link_libraries(myxo_doctest_main PUBLIC doctest::doctest)
 add_library(myxo_test_all INTERFACE)
 target_link_libraries(myxo_test_all INTERFACE
   myxo_core myxo_scenario myxo_forces myxo_integrate myxo_init myxo_analysis myxo_io myxo_run
-  myxo_pipeline)
+  myxo_pipeline myxo_tools)
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS test_sources)

@@ -1,0 +1,11 @@
+# Applications on top of the simulation core: whole-trajectory analysis (`myxo analyze`),
+# parameter sweeps (`myxo sweep`), work-precision of the integrators (`myxo precision`).
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+add_library(myxo_tools STATIC
+  analyze_trajectory.cpp
+  sweep.cpp
+  precision.cpp)
+target_include_directories(myxo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(myxo_tools PUBLIC myxo_pipeline myxo_analysis myxo_run myxo_scenario
+  PRIVATE myxo_io nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
