@@ -3,6 +3,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 add_library(myxo_tools STATIC
+  output.cpp
   analyze_trajectory.cpp
   sweep.cpp
   precision.cpp)
