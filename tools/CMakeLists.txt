@@ -6,7 +6,9 @@ add_library(myxo_tools STATIC
   output.cpp
   analyze_trajectory.cpp
   sweep.cpp
-  precision.cpp)
+  precision.cpp
+  precision_io.cpp
+  precision_plot.cpp)
 target_include_directories(myxo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(myxo_tools PUBLIC myxo_pipeline myxo_analysis myxo_run myxo_scenario
   PRIVATE myxo_io nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)

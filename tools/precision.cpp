@@ -1,23 +1,17 @@
-// Work-precision of the integrators on a scenario (myxo/precision.hpp, docs/NUMERICS.md).
+// Work-precision of the integrators on a scenario (myxo/precision.hpp, docs/NUMERICS.md): the
+// runs and their aggregation. Its files: precision_io.cpp, precision_plot.cpp.
 #include "myxo/precision.hpp"
 
 #include <time.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <limits>
-#include <map>
-#include <memory>
-#include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
 #include "myxo/analysis.hpp"
-#include "myxo/analyze.hpp"
 #include "myxo/integrator.hpp"
+#include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/simulation.hpp"
 
@@ -26,6 +20,8 @@ namespace myxo {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) { return output::number(v, 6); }
 
 double cpu_now() {
   timespec ts{};
@@ -219,31 +215,6 @@ void compare(PrecisionRow& row, const PrecisionRow& ref) {
   }
 }
 
-std::string num(double v, int precision = 6) {
-  if (!std::isfinite(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-  return buf;
-}
-
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
-std::string below_text(int b) { return b < 0 ? "" : std::to_string(b); }
-
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw std::runtime_error(path + ": cannot write");
-}
-
 }  // namespace
 
 bool scenario_uses_seed(const Scenario& s) {
@@ -330,310 +301,6 @@ PrecisionReport run_precision(const Scenario& s, const PrecisionOptions& o,
   const PrecisionRow ref_row = rep.rows.front();
   for (PrecisionRow& row : rep.rows) compare(row, ref_row);
   return rep;
-}
-
-void write_precision_csv(const PrecisionReport& r, const std::string& path) {
-  std::ostringstream o;
-  o << "role,integrator,atol_m,seeds,failed_seeds,wall_s,cpu_s,accepted_steps,rejected_steps,rhs_evaluations,"
-       "w4_retries,horizon_s,pos_err_max_um,pos_err_rms_um,pos_err_max_norev_um,"
-       "speed_over_vb_mean,speed_over_vb_ci95,speed_over_vb_err,speed_err_below_seed_spread,"
-       "alignment_C_mean,alignment_C_ci95,alignment_C_err,alignment_err_below_seed_spread,"
-       "power_residual_rel,power_residual_rel_max,power_quadrature_rel,error\n";
-  for (const PrecisionRow& w : r.rows) {
-    o << (w.reference ? "reference" : "run") << "," << w.integrator << "," << num(w.atol) << "," << w.seeds << ","
-      << w.failed << "," << num(w.wall_s) << "," << num(w.cpu_s) << "," << num(w.accepted) << "," << num(w.rejected)
-      << "," << num(w.rhs) << "," << num(w.w4_retries) << "," << num(r.horizon) << "," << num(w.pos_err_max_um) << ","
-      << num(w.pos_err_rms_um) << "," << num(w.pos_err_max_norev_um) << "," << num(w.speed.mean, 9) << ","
-      << num(w.speed.ci95) << "," << num(w.speed_err) << "," << below_text(w.speed_below) << ","
-      << num(w.alignment.mean, 9) << "," << num(w.alignment.ci95) << "," << num(w.alignment_err) << ","
-      << below_text(w.alignment_below) << "," << num(w.power_rel) << "," << num(w.power_rel_max) << ","
-      << num(w.power_quad_rel) << "," << csv_text(w.error) << "\n";
-  }
-  write_file(path, o.str());
-}
-
-void write_precision_runs_csv(const PrecisionReport& r, const std::string& path) {
-  std::ostringstream o;
-  o << "role,integrator,atol_m,seed,failed,wall_s,cpu_s,accepted_steps,rejected_steps,rhs_evaluations,reversals,"
-       "w4_retries,pos_err_max_um,pos_err_rms_um,pos_err_max_norev_um,speed_over_vb,alignment_C,frames,"
-       "engine_work_J,dissipated_J,energy_start_J,energy_end_J,power_residual_J,power_residual_rel,"
-       "power_quadrature_rel,error\n";
-  for (const PrecisionRun& w : r.runs) {
-    const bool ok = !w.failed;
-    o << (w.reference ? "reference" : "run") << "," << w.integrator << "," << num(w.atol) << "," << w.seed << ","
-      << (w.failed ? 1 : 0) << "," << num(w.wall_s) << "," << num(w.cpu_s) << "," << w.accepted << "," << w.rejected
-      << "," << w.rhs << "," << w.reversals << "," << w.w4_retries << "," << num(w.pos_err_max_um) << ","
-      << num(w.pos_err_rms_um) << "," << num(w.pos_err_max_norev_um) << "," << num(ok ? w.speed_over_vb : kNaN, 9)
-      << "," << num(ok ? w.alignment : kNaN, 9) << "," << w.frames << "," << num(ok ? w.power.engine_work : kNaN)
-      << "," << num(ok ? w.power.dissipated : kNaN) << "," << num(ok ? w.power.energy_start : kNaN) << ","
-      << num(ok ? w.power.energy_end : kNaN) << "," << num(ok ? w.power.residual() : kNaN) << ","
-      << num(ok ? w.power.relative() : kNaN) << "," << num(ok ? w.power.quadrature_relative() : kNaN) << ","
-      << csv_text(w.error) << "\n";
-  }
-  write_file(path, o.str());
-}
-
-void write_precision_meta(const PrecisionReport& r, const std::string& path) {
-  const nlohmann::json j = {{"scenario", r.scenario},         {"cells", r.cells},
-                            {"duration_s", r.duration},       {"frame_interval_s", r.frame_interval},
-                            {"horizon_s", r.horizon},         {"deterministic", r.deterministic},
-                            {"seeds", r.seeds},               {"reference_integrator", r.reference().integrator},
-                            {"reference_atol_m", r.reference().atol}};
-  write_file(path, j.dump(2) + "\n");
-}
-
-PrecisionReport read_precision(const std::string& dir) {
-  const std::string meta_path = dir + "/precision.json", csv_path = dir + "/precision.csv";
-  PrecisionReport r;
-  try {
-    std::ifstream in(meta_path);
-    if (!in) throw std::runtime_error("cannot open");
-    const nlohmann::json j = nlohmann::json::parse(in);
-    r.scenario = j.at("scenario").get<std::string>();
-    r.cells = j.at("cells").get<int>();
-    r.duration = j.at("duration_s").get<double>();
-    r.frame_interval = j.at("frame_interval_s").get<double>();
-    r.horizon = j.at("horizon_s").get<double>();
-    r.deterministic = j.at("deterministic").get<bool>();
-    r.seeds = j.at("seeds").get<std::vector<uint64_t>>();
-  } catch (const std::exception& e) {
-    throw std::runtime_error(meta_path + ": " + e.what());
-  }
-  std::ifstream in(csv_path);
-  if (!in) throw std::runtime_error(csv_path + ": cannot open");
-  auto split = [](const std::string& line) {  // fields; the last (error) may be quoted with commas
-    std::vector<std::string> out;
-    std::string cell;
-    bool quoted = false;
-    for (char c : line) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) {
-        out.push_back(cell);
-        cell.clear();
-      } else
-        cell += c;
-    }
-    out.push_back(cell);
-    return out;
-  };
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> head = split(line);
-  auto col = [&](const std::string& name) {
-    const auto it = std::find(head.begin(), head.end(), name);
-    if (it == head.end()) throw std::runtime_error(csv_path + ": no column " + name);
-    return static_cast<size_t>(it - head.begin());
-  };
-  auto d = [](const std::string& x) { return x.empty() || x == "nan" ? kNaN : std::strtod(x.c_str(), nullptr); };
-  auto below = [](const std::string& x) { return x.empty() ? -1 : std::atoi(x.c_str()); };
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const std::vector<std::string> f = split(line);
-    if (f.size() != head.size()) throw std::runtime_error(csv_path + ": a row has " + std::to_string(f.size()) + " fields, the header " + std::to_string(head.size()));
-    PrecisionRow w;
-    w.reference = f[col("role")] == "reference";
-    w.integrator = f[col("integrator")];
-    w.atol = d(f[col("atol_m")]);
-    w.seeds = std::atoi(f[col("seeds")].c_str());
-    w.failed = std::atoi(f[col("failed_seeds")].c_str());
-    w.wall_s = d(f[col("wall_s")]);
-    w.cpu_s = d(f[col("cpu_s")]);
-    w.accepted = d(f[col("accepted_steps")]);
-    w.rejected = d(f[col("rejected_steps")]);
-    w.rhs = d(f[col("rhs_evaluations")]);
-    w.w4_retries = d(f[col("w4_retries")]);
-    w.pos_err_max_um = d(f[col("pos_err_max_um")]);
-    w.pos_err_rms_um = d(f[col("pos_err_rms_um")]);
-    w.pos_err_max_norev_um = d(f[col("pos_err_max_norev_um")]);
-    w.speed.mean = d(f[col("speed_over_vb_mean")]);
-    w.speed.ci95 = d(f[col("speed_over_vb_ci95")]);
-    w.speed_err = d(f[col("speed_over_vb_err")]);
-    w.speed_below = below(f[col("speed_err_below_seed_spread")]);
-    w.alignment.mean = d(f[col("alignment_C_mean")]);
-    w.alignment.ci95 = d(f[col("alignment_C_ci95")]);
-    w.alignment_err = d(f[col("alignment_C_err")]);
-    w.alignment_below = below(f[col("alignment_err_below_seed_spread")]);
-    w.speed.n = w.alignment.n = w.seeds - w.failed;
-    w.power_rel = d(f[col("power_residual_rel")]);
-    w.power_rel_max = d(f[col("power_residual_rel_max")]);
-    w.power_quad_rel = d(f[col("power_quadrature_rel")]);
-    w.error = f[col("error")];
-    r.rows.push_back(w);
-  }
-  if (r.rows.empty() || !r.rows.front().reference) throw std::runtime_error(csv_path + ": no reference row first");
-  return r;
-}
-
-void plot_precision(const PrecisionReport& r, const std::string& png_path) {
-  // Data: one gnuplot index block per integrator, in the order of first appearance.
-  std::vector<std::string> integrators;
-  for (const PrecisionRow& w : r.rows)
-    if (!w.reference && std::find(integrators.begin(), integrators.end(), w.integrator) == integrators.end())
-      integrators.push_back(w.integrator);
-  const PrecisionRow& ref = r.reference();
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  // Which panels have anything to draw on a log scale.
-  bool has[4] = {false, false, false, false};
-  bool norev = false;  // some cells reversed before the horizon: show the error without them too
-  std::ostringstream dat;
-  dat << "# wall_s pos_err_max_um speed_err_below speed_err_above C_err_below C_err_above power_rel "
-         "power_quad_rel atol_m pos_err_rms_um speed_err C_err pos_err_max_norev_um\n";
-  for (const std::string& integ : integrators) {
-    dat << "# " << integ << "\n";
-    std::vector<const PrecisionRow*> rows;
-    for (const PrecisionRow& w : r.rows)
-      if (!w.reference && w.integrator == integ && w.failed < w.seeds) rows.push_back(&w);
-    std::sort(rows.begin(), rows.end(), [](auto* a, auto* b) { return a->atol > b->atol; });
-    for (const PrecisionRow* w : rows) {
-      if (!positive(w->wall_s)) continue;
-      has[0] |= positive(w->pos_err_max_um);
-      has[1] |= positive(w->speed_err);
-      has[2] |= positive(w->alignment_err);
-      has[3] |= positive(w->power_rel);
-      auto split = [&](double e, int below, bool want_below) {
-        return num(below == (want_below ? 1 : 0) || (!want_below && below < 0) ? e : kNaN);
-      };
-      dat << num(w->wall_s) << " " << num(w->pos_err_max_um) << " " << split(w->speed_err, w->speed_below, true) << " "
-          << split(w->speed_err, w->speed_below, false) << " " << split(w->alignment_err, w->alignment_below, true)
-          << " " << split(w->alignment_err, w->alignment_below, false) << " " << num(w->power_rel) << " "
-          << num(w->power_quad_rel) << " " << num(w->atol) << " " << num(w->pos_err_rms_um) << " "
-          << num(w->speed_err) << " " << num(w->alignment_err) << " " << num(w->pos_err_max_norev_um) << "\n";
-      norev |= positive(w->pos_err_max_norev_um) && w->pos_err_max_norev_um < w->pos_err_max_um;
-    }
-    if (rows.empty()) dat << "nan nan nan nan nan nan nan nan nan nan nan nan nan\n";  // keep the index numbering
-    dat << "\n\n";
-  }
-  const std::string dat_path = png_path + ".dat";
-  write_file(dat_path, dat.str());
-  const std::string D = analysis::gnuplot_quote(dat_path);
-  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
-  std::ostringstream g;
-  char head[512];
-  std::snprintf(head, sizeof head, "%s: %d cell%s, %.4g s simulated, %zu seed%s%s; reference %s at atol %.3g m",
-                r.scenario.c_str(), r.cells, r.cells == 1 ? "" : "s", r.duration, r.seeds.size(), r.seeds.size() == 1 ? "" : "s",
-                r.deterministic ? " (the scene does not depend on the seed)" : "", ref.integrator.c_str(), ref.atol);
-  g << "set terminal pngcairo size 1400,1000 font \"DejaVu Sans,10\"\n"
-    << "set output " << analysis::gnuplot_quote(png_path) << "\n"
-    << "set multiplot layout 2,2 title " << analysis::gnuplot_quote(head) << "\n"
-    << "set logscale xy\nset grid\nset format x \"10^{%L}\"\nset format y \"10^{%L}\"\n"
-    << "set xlabel \"wall time per run (s)\"\nset key below maxrows 3\n";
-  auto curves = [&](int ycol, const std::string& what, int pt) {
-    std::ostringstream c;
-    for (size_t i = 0; i < integrators.size(); ++i)
-      c << (i ? ", \\\n     " : "") << D << " index " << i << " using 1:" << ycol << " with linespoints lw 2 pt " << pt
-        << " ps 1.5 lc rgb \"" << colours[i % 5] << "\" title " << analysis::gnuplot_quote(integrators[i] + what);
-    return c.str();
-  };
-  auto labels = [&](int ycol) {  // atol next to each point of the first column
-    std::ostringstream c;
-    for (size_t i = 0; i < integrators.size(); ++i)
-      c << ", \\\n     " << D << " index " << i << " using 1:" << ycol
-        << ":(sprintf(\"%.1e\", $9)) with labels offset char 0,1 font \",8\" tc rgb \"" << colours[i % 5]
-        << "\" notitle";
-    return c.str();
-  };
-  auto empty_panel = [&](const std::string& why) {
-    g << "unset logscale xy\nset xrange [0:1]\nset yrange [0:1]\nunset tics\nset label 1 "
-      << analysis::gnuplot_quote(why)
-      << " at graph 0.5, 0.5 center\nplot -1 notitle\nunset label 1\nset tics\nset autoscale xy\nset logscale xy\n";
-  };
-  // (a)
-  g << "set title " << analysis::gnuplot_quote("(a) positions at t = " + num(r.horizon, 4) + " s vs the reference, same seed") << "\n"
-    << "set ylabel \"max error over particles (um)\"\n";
-  if (has[0]) {
-    g << "plot " << curves(2, norev ? ": all cells" : "", 7) << labels(2);
-    if (norev)
-      for (size_t i = 0; i < integrators.size(); ++i)
-        g << ", \\\n     " << D << " index " << i << " using 1:13 with linespoints dt 2 lw 1.5 pt 6 ps 1.2 lc rgb \""
-          << colours[i % 5] << "\" title "
-          << analysis::gnuplot_quote(integrators[i] + ": cells that reversed in neither run (reversal timing left out)");
-    g << "\n";
-  }
-  else
-    empty_panel("no position error to show");
-  // (b) with the seed spread
-  auto observable = [&](int k, const char* title, const char* ylabel, int col_below, int col_all, double ci) {
-    g << "set title " << analysis::gnuplot_quote(title) << "\nset ylabel " << analysis::gnuplot_quote(ylabel) << "\n";
-    if (!has[k]) {
-      empty_panel(k == 2 && r.cells < 2 ? "C needs at least two cells" : "no error to show");
-      return;
-    }
-    std::ostringstream p;
-    for (size_t i = 0; i < integrators.size(); ++i) {
-      const std::string c = colours[i % 5];
-      // the line through all points, filled symbols below the spread, open ones above
-      p << (i ? ", \\\n     " : "") << D << " index " << i << " using 1:" << col_all << " with lines lw 2 lc rgb \"" << c << "\" title "
-        << analysis::gnuplot_quote(integrators[i]) << ", \\\n     " << D << " index " << i << " using 1:" << col_below
-        << " with points pt 7 ps 1.5 lc rgb \"" << c << "\" notitle, \\\n     " << D << " index " << i << " using 1:"
-        << col_below + 1 << " with points pt 6 ps 1.5 lc rgb \"" << c << "\" notitle";
-    }
-    if (std::isfinite(ci) && ci > 0) {  // the constant sets the y range and the key, the arrow spans the panel
-      g << "set arrow 3 from graph 0, first " << num(ci) << " to graph 1, first " << num(ci)
-        << " nohead dt 2 lw 2 lc rgb \"black\"\n";
-      p << ", \\\n     " << num(ci) << " with lines dt 2 lw 2 lc rgb \"black\" title "
-        << analysis::gnuplot_quote("95% seed spread of the reference mean (filled: error below it)");
-    } else
-      g << "set label 2 " << analysis::gnuplot_quote(r.deterministic ? "deterministic scene: no seed-to-seed spread"
-                                                                      : "spread undefined (one seed)")
-        << " at graph 0.02, 0.95\n";
-    g << "plot " << p.str() << labels(col_below) << "\nunset label 2\nunset arrow 3\n";
-  };
-  observable(1, "(b) time-mean speed / v_b over the run: |mean - reference mean|", "error (units of v_b)", 3, 11,
-             ref.speed.ci95);
-  observable(2, "(b) time-mean alignment C over the run: |mean - reference mean|", "error in C", 5, 12,
-             ref.alignment.ci95);
-  // (c)
-  g << "set title \"(c) power balance |R| / integral P_{diss} (no reference needed)\"\n"
-    << "set ylabel \"relative residual\"\n";
-  if (has[3]) {
-    g << "plot " << curves(7, "", 7) << labels(7);
-    for (size_t i = 0; i < integrators.size(); ++i)
-      g << ", \\\n     " << D << " index " << i << " using 1:8 with linespoints dt 3 lw 1 pt 6 lc rgb \""
-        << colours[i % 5] << "\" title " << analysis::gnuplot_quote(integrators[i] + ": |cubic - trapezoid| (quadrature)");
-    if (positive(ref.power_rel) && positive(ref.wall_s))
-      g << ", \\\n     '-' using 1:2 with points pt 3 ps 2 lc rgb \"black\" title "
-        << analysis::gnuplot_quote("reference " + ref.integrator + " " + num(ref.atol, 3)) << "\n"
-        << num(ref.wall_s) << " " << num(ref.power_rel) << "\ne";
-    g << "\n";
-  } else {
-    empty_panel("no residual to show");
-  }
-  g << "unset multiplot\n";
-  analysis::run_gnuplot(g.str(), png_path);
-}
-
-std::string precision_table(const PrecisionReport& r) {
-  std::ostringstream o;
-  char line[512];
-  std::snprintf(line, sizeof line, "%-10s %8s %9s %8s %8s %9s %10s %10s %-12s %-12s %9s\n", "integrator", "atol_m",
-                "wall_s", "accepted", "rejected", "rhs", "pos_max_um", "pos_rms_um", "speed_err", "C_err",
-                "power_R");
-  o << line;
-  auto obs = [](double e, int below) {
-    if (!std::isfinite(e)) return std::string("-");
-    return num(e, 2) + (below == 1 ? " (<sd)" : "");
-  };
-  for (const PrecisionRow& w : r.rows) {
-    if (w.failed == w.seeds) {
-      std::snprintf(line, sizeof line, "%-10s %8.1e FAILED: %s\n", w.integrator.c_str(), w.atol, w.error.c_str());
-      o << line;
-      continue;
-    }
-    std::snprintf(line, sizeof line, "%-10s %8.1e %9.3f %8.0f %8.0f %9.0f %10.2e %10.2e %-12s %-12s %9.1e%s%s\n",
-                  (w.reference ? "ref:" + w.integrator : w.integrator).c_str(), w.atol, w.wall_s, w.accepted,
-                  w.rejected, w.rhs, w.pos_err_max_um, w.pos_err_rms_um, obs(w.speed_err, w.speed_below).c_str(),
-                  obs(w.alignment_err, w.alignment_below).c_str(), w.power_rel,
-                  w.failed ? (" (" + std::to_string(w.failed) + " seeds failed)").c_str() : "",
-                  w.w4_retries > 0 ? (" [" + num(w.w4_retries, 3) + " W/4 retries]").c_str() : "");
-    o << line;
-  }
-  std::snprintf(line, sizeof line,
-                "reference means over %zu seed%s: speed/v_b = %.5f +- %.2g, C = %.4f +- %.2g (95%%); '(<sd)': error "
-                "within that spread\n",
-                r.seeds.size(), r.seeds.size() == 1 ? "" : "s", r.reference().speed.mean, r.reference().speed.ci95,
-                r.reference().alignment.mean, r.reference().alignment.ci95);
-  o << line;
-  return o.str();
 }
 
 }  // namespace myxo
