@@ -14,6 +14,7 @@
 #include "myxo/analyze.hpp"
 #include "myxo/calibration.hpp"
 #include "myxo/h5md.hpp"
+#include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/precision.hpp"
 #include "myxo/render.hpp"
@@ -297,7 +298,7 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
   o.threads = a.threads < 0 ? 1 : a.threads;
   if (o.threads == 0) o.threads = omp_get_max_threads();
   validate_precision_options(s, o);
-  if (p.plot && !analysis::gnuplot_available())
+  if (p.plot && !output::gnuplot_available())
     throw std::invalid_argument("precision: gnuplot not found on PATH (Debian: gnuplot-nox); use --no-plot");
   fs::create_directories(out_dir);
   {

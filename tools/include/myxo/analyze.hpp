@@ -52,16 +52,9 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
 std::vector<std::vector<int32_t>> tracked_cluster_ids(const std::string& h5_path,
                                                       const ClusterOptions& opt = {});
 
-// Runs gnuplot on a script (saved as png_path + ".gp", gnuplot's messages in png_path + ".log";
-// the script sets its own terminal and output). Throws std::runtime_error("gnuplot not found ...")
-// if gnuplot is not on PATH, or if it fails.
-void run_gnuplot(const std::string& script_text, const std::string& png_path);
-bool gnuplot_available();
-// A double-quoted gnuplot string literal.
-std::string gnuplot_quote(const std::string& s);
-
 // Writes a gnuplot script plotting column `column` (1-based) of csv against column 1 to png_path
-// and runs gnuplot. Throws std::runtime_error("gnuplot not found ...") if it is not on PATH.
+// and runs gnuplot (output::run_gnuplot). Throws std::runtime_error("gnuplot not found ...") if
+// it is not on PATH.
 void plot_csv(const std::string& csv_path, int column, const std::string& xlabel,
               const std::string& ylabel, const std::string& png_path);
 
