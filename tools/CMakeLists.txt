@@ -5,7 +5,9 @@ find_package(tomlplusplus 3 REQUIRED)
 add_library(myxo_tools STATIC
   output.cpp
   analyze_trajectory.cpp
+  sweep_spec.cpp
   sweep.cpp
+  sweep_table.cpp
   precision.cpp
   precision_io.cpp
   precision_plot.cpp)
