@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "myxo/analysis.hpp"
@@ -14,14 +13,14 @@
 #include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/simulation.hpp"
+#include "precision_internal.hpp"
 
 namespace myxo {
 
+using precision_detail::kNaN;
+using precision_detail::num;
+
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v) { return output::number(v, 6); }
 
 double cpu_now() {
   timespec ts{};

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,14 +12,14 @@
 
 #include "myxo/output.hpp"
 #include "myxo/precision.hpp"
+#include "precision_internal.hpp"
 
 namespace myxo {
 
+using precision_detail::kNaN;
+using precision_detail::num;
+
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v, int significant = 6) { return output::number(v, significant); }
 
 std::string below_text(int b) { return b < 0 ? "" : std::to_string(b); }
 

@@ -2,21 +2,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <sstream>
 
 #include "myxo/output.hpp"
 #include "myxo/precision.hpp"
+#include "precision_internal.hpp"
 
 namespace myxo {
 
-namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v, int significant = 6) { return output::number(v, significant); }
-
-}  // namespace
+using precision_detail::kNaN;
+using precision_detail::num;
 
 void plot_precision(const PrecisionReport& r, const std::string& png_path) {
   // Data: one gnuplot index block per integrator, in the order of first appearance.
