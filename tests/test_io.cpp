@@ -29,6 +29,8 @@ struct Scratch : myxo::test::Scratch {
   Scratch() : myxo::test::Scratch("myxo_test_io_") {}
 };
 
+// tests/data/h5md_format1.h5 was written from make_meta(true), make_frame and make_ck by the
+// format-1 writer: changing them changes what that test expects.
 TrajectoryMeta make_meta(bool periodic, int cells = 3, int N = 4) {
   TrajectoryMeta m;
   m.cells = cells;
@@ -124,6 +126,48 @@ std::string error_of(const std::function<void()>& fn) {
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
+const double zero = 0.0;
+
+int read_int_attr(hid_t f, const char* obj, const char* name) {
+  int v = -1;
+  hid_t a = H5Aopen_by_name(f, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) return -1;
+  H5Aread(a, H5T_NATIVE_INT, &v);
+  H5Aclose(a);
+  return v;
+}
+
+std::vector<std::string> read_boundary(hid_t f) {
+  hid_t a = H5Aopen_by_name(f, "particles/cells/box", "boundary", H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) return {};
+  hid_t sp = H5Aget_space(a);
+  std::vector<char*> buf(static_cast<size_t>(H5Sget_simple_extent_npoints(sp)));
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Aread(a, t, buf.data());
+  std::vector<std::string> out;
+  for (char* c : buf) {
+    out.emplace_back(c ? c : "");
+    H5free_memory(c);
+  }
+  H5Tclose(t);
+  H5Sclose(sp);
+  H5Aclose(a);
+  return out;
+}
+
+void set_int_attr(const std::string& path, const char* obj, const char* name, int v) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  hid_t o = H5Oopen(f, obj, H5P_DEFAULT);
+  hid_t a = H5Aopen(o, name, H5P_DEFAULT);
+  REQUIRE(a >= 0);
+  CHECK(H5Awrite(a, H5T_NATIVE_INT, &v) >= 0);
+  H5Aclose(a);
+  H5Oclose(o);
+  H5Fclose(f);
+}
+
 }  // namespace
 
 TEST_CASE("h5md: round trip of 3 frames without optional fields is bit-exact") {
@@ -142,6 +186,8 @@ TEST_CASE("h5md: round trip of 3 frames without optional fields is bit-exact") {
   CHECK(r.meta().cells == m.cells);
   CHECK(r.meta().N == m.N);
   CHECK(r.meta().dims == 2);
+  CHECK(r.dimension() == 2);
+  CHECK(r.format() == 2);
   CHECK(r.meta().periodic);
   CHECK(std::memcmp(r.meta().box, m.box, sizeof m.box) == 0);
   CHECK(r.meta().width == m.width);
@@ -189,7 +235,8 @@ TEST_CASE("h5md: the H5MD layout is where docs/FORMAT.md says") {
   }
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   REQUIRE(f >= 0);
-  for (const char* p : {"h5md", "h5md/author", "h5md/creator", "particles/cells/box", "particles/cells/box/edges",
+  for (const char* p : {"h5md", "h5md/author", "h5md/creator", "particles/cells/box", "particles/cells/box/edges/value",
+                        "particles/cells/box/edges/step", "particles/cells/box/edges/time", "parameters/dimension",
                         "particles/cells/position/value", "particles/cells/position/step",
                         "particles/cells/position/time", "particles/cells/velocity/value",
                         "observables/direction/value", "observables/cluster/value",
@@ -205,14 +252,24 @@ TEST_CASE("h5md: the H5MD layout is where docs/FORMAT.md says") {
   H5Aclose(a);
   CHECK(version[0] == 1);
   CHECK(version[1] == 1);
+  CHECK(read_int_attr(f, "parameters", "myxo_format") == 2);
+  CHECK(read_int_attr(f, "particles/cells/box", "dimension") == 3);
+  CHECK(read_boundary(f) == std::vector<std::string>{"periodic", "periodic", "none"});
+  int dimension = 0;
+  hid_t dd = H5Dopen2(f, "parameters/dimension", H5P_DEFAULT);
+  REQUIRE(dd >= 0);
+  H5Dread(dd, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, &dimension);
+  H5Dclose(dd);
+  CHECK(dimension == 2);
   hid_t d = H5Dopen2(f, "particles/cells/position/value", H5P_DEFAULT);
+  CHECK(H5Aexists(d, "unit") == 0);  // MDAnalysis refuses "m": see docs/FORMAT.md
   hid_t s = H5Dget_space(d);
   hsize_t dims[3], maxdims[3];
   REQUIRE(H5Sget_simple_extent_ndims(s) == 3);
   H5Sget_simple_extent_dims(s, dims, maxdims);
   CHECK(dims[0] == 2);
   CHECK(dims[1] == 12);
-  CHECK(dims[2] == 2);
+  CHECK(dims[2] == 3);
   CHECK(maxdims[0] == H5S_UNLIMITED);
   hid_t pl = H5Dget_create_plist(d);
   hsize_t chunk[3];
@@ -220,14 +277,46 @@ TEST_CASE("h5md: the H5MD layout is where docs/FORMAT.md says") {
   CHECK(chunk[0] == 1);
   hid_t t = H5Dget_type(d);
   CHECK(H5Tequal(t, H5T_IEEE_F64LE) > 0);
+  // x, y as written, z = 0
+  std::vector<double> xyz(2 * 12 * 3);
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, xyz.data());
+  for (int k = 0; k < 2; ++k) {
+    const Frame fr = make_frame(m, k, k, true);
+    for (int i = 0; i < 12; ++i) {
+      const size_t r = static_cast<size_t>((k * 12 + i) * 3);
+      CHECK(std::memcmp(&xyz[r], &fr.position[static_cast<size_t>(2 * i)], 2 * sizeof(double)) == 0);
+      CHECK(std::memcmp(&xyz[r + 2], &zero, sizeof(double)) == 0);
+    }
+  }
   H5Tclose(t);
   H5Pclose(pl);
+  H5Sclose(s);
+  H5Dclose(d);
+  d = H5Dopen2(f, "particles/cells/velocity/value", H5P_DEFAULT);
+  s = H5Dget_space(d);
+  H5Sget_simple_extent_dims(s, dims, nullptr);
+  CHECK(dims[2] == 3);
   H5Sclose(s);
   H5Dclose(d);
   d = H5Dopen2(f, "observables/direction/value", H5P_DEFAULT);
   t = H5Dget_type(d);
   CHECK(H5Tequal(t, H5T_STD_I8LE) > 0);
   H5Tclose(t);
+  H5Dclose(d);
+  // time-dependent box edges, one diagonal 3x3 matrix per frame; z edge = cell width
+  d = H5Dopen2(f, "particles/cells/box/edges/value", H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  s = H5Dget_space(d);
+  REQUIRE(H5Sget_simple_extent_ndims(s) == 3);
+  H5Sget_simple_extent_dims(s, dims, nullptr);
+  CHECK(dims[0] == 2);
+  CHECK(dims[1] == 3);
+  CHECK(dims[2] == 3);
+  double edges[2][9];
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges);
+  for (auto& e : edges)
+    CHECK(std::vector<double>(e, e + 9) == std::vector<double>{m.box[0], 0, 0, 0, m.box[1], 0, 0, 0, m.width});
+  H5Sclose(s);
   H5Dclose(d);
   H5Fclose(f);
 }
@@ -485,6 +574,91 @@ TEST_CASE("h5md: reader rejects missing, non-HDF5 and non-myxo files with a clea
   }
   e = error_of([&] { TrajectoryReader r(foreign); });
   CHECK(contains(e, foreign + ": not an H5MD myxo trajectory: missing attribute name"));
+}
+
+TEST_CASE("h5md: a format-1 file (2 columns, written by the previous writer) reads and appends bit-exact") {
+  // tests/data/h5md_format1.h5: make_meta(true), frames k = 0, 1, 2 of make_frame(.., true) at
+  // `times`, step 100k+7, each with make_ck; written by myxo f172de6 (myxo_format 1).
+  Scratch tmp;
+  const auto path = tmp("format1.h5");
+  fs::copy_file(std::string(MYXO_SOURCE_DIR) + "/tests/data/h5md_format1.h5", path);
+  const auto m = make_meta(true);
+  const double times[3] = {0.0, 1.0 / 3.0, 2.0 / 3.0 + 1e-9};
+  {
+    TrajectoryReader r(path);
+    CHECK(r.format() == 1);
+    CHECK(r.dimension() == 2);
+    CHECK(r.meta().periodic);
+    CHECK(std::memcmp(r.meta().box, m.box, sizeof m.box) == 0);
+    CHECK(r.meta().scenario_text == m.scenario_text);
+    REQUIRE(r.frames() == 3);
+    CHECK(bit_equal(r.times(), std::vector<double>(times, times + 3)));
+    CHECK(r.steps() == std::vector<int64_t>{7, 107, 207});
+    for (int k = 0; k < 3; ++k) check_same(r.read(k), make_frame(m, k, times[k], true));
+    REQUIRE(r.has_checkpoint());
+    CHECK(r.checkpoint_frame() == 2);
+    check_same(r.checkpoint(), make_ck(m, times[2], 207));
+  }
+  {  // --resume of an old run continues in the file's own layout
+    auto w = TrajectoryWriter::append(path, times[1], m);
+    CHECK(w.format() == 1);
+    CHECK(w.frames() == 2);
+    w.write(make_frame(m, 5, 0.5, true), 150);
+  }
+  TrajectoryReader r(path);
+  CHECK(r.format() == 1);
+  REQUIRE(r.frames() == 3);
+  check_same(r.read(1), make_frame(m, 1, times[1], true));
+  check_same(r.read(2), make_frame(m, 5, 0.5, true));
+  CHECK_FALSE(r.has_checkpoint());  // its frame was dropped
+}
+
+TEST_CASE("h5md: a 3D state round-trips its z column and reports dimension 3") {
+  Scratch tmp;
+  const auto path = tmp("3d.h5");
+  auto m = make_meta(true, 2, 3);
+  m.dims = 3;
+  m.box[2] = 7e-6;
+  {
+    TrajectoryWriter w(path, m);
+    for (int k = 0; k < 2; ++k) w.write(make_frame(m, k, k, true), k);
+  }
+  {
+    TrajectoryReader r(path);
+    CHECK(r.dimension() == 3);
+    CHECK(r.meta().dims == 3);
+    REQUIRE(r.frames() == 2);
+    for (int k = 0; k < 2; ++k) {
+      Frame f = r.read(k);
+      CHECK(f.position.size() == 2u * 3u * 3u);
+      check_same(f, make_frame(m, k, k, true));
+    }
+  }
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  CHECK(read_boundary(f) == std::vector<std::string>{"periodic", "periodic", "periodic"});
+  double edges[9];
+  hid_t d = H5Dopen2(f, "particles/cells/box/edges/value", H5P_DEFAULT);
+  hid_t fsp = H5Dget_space(d);
+  const hsize_t start[3] = {1, 0, 0}, count[3] = {1, 3, 3};
+  H5Sselect_hyperslab(fsp, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  hid_t msp = H5Screate_simple(3, count, nullptr);
+  H5Dread(d, H5T_NATIVE_DOUBLE, msp, fsp, H5P_DEFAULT, edges);
+  CHECK(std::vector<double>(edges, edges + 9) == std::vector<double>{m.box[0], 0, 0, 0, m.box[1], 0, 0, 0, 7e-6});
+  H5Sclose(msp);
+  H5Sclose(fsp);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+
+TEST_CASE("h5md: an unknown myxo_format is refused with the supported range") {
+  Scratch tmp;
+  const auto path = tmp("future.h5");
+  const auto m = make_meta(false);
+  { TrajectoryWriter w(path, m); w.write(make_frame(m, 0, 0, false), 0); }
+  set_int_attr(path, "parameters", "myxo_format", 3);
+  const std::string e = error_of([&] { TrajectoryReader r(path); });
+  CHECK(contains(e, path + ": not an H5MD myxo trajectory: myxo_format 3 is not supported (this myxo reads 1 to 2)"));
 }
 
 // ---------------------------------------------------------------- CSV

@@ -3,8 +3,12 @@
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
+# src/hdf5.* wraps the HDF5 C API (private); src/h5md_* is myxo's H5MD layout on top of it.
 add_library(myxo_io STATIC
-  src/h5md.cpp
+  src/hdf5.cpp
+  src/h5md_layout.cpp
+  src/h5md_writer.cpp
+  src/h5md_reader.cpp
   src/csv_cells.cpp)
 target_include_directories(myxo_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # HDF5 is PUBLIC so that tests (and tools) can inspect or craft files with the C API.

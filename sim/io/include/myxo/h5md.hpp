@@ -2,6 +2,9 @@
 // Trajectory files in H5MD 1.1 layout (HDF5). See docs/FORMAT.md for every path.
 // One writer appends frames and flushes after each, so a killed process leaves a
 // file that reads up to its last complete frame. Units: SI throughout.
+// Files store 3 columns per particle (z = 0 for a 2D run) so that MDAnalysis and VMD open
+// them; read() returns the model's `dims` columns, bit-exact. Older (format 1, 2-column)
+// files are still read and appended to in their own layout.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -12,7 +15,7 @@
 namespace myxo {
 
 struct TrajectoryMeta {         // written once, at creation
-  int cells = 0, N = 0, dims = 2;
+  int cells = 0, N = 0, dims = 2;  // dims: the model's dimension (2, or 3 for a future 3D state)
   bool periodic = false; double box[3] = {0, 0, 0}; double width = 0.5e-6;
   std::string scenario_text;    // the scenario TOML as run (after overrides)
   std::string parameters_json;  // resolved SI parameters as JSON
@@ -42,6 +45,7 @@ class TrajectoryWriter {
   void write(const Frame& f, int64_t step, const Checkpoint* ck = nullptr);
   const TrajectoryMeta& meta() const;
   int frames() const;           // frames in the file so far
+  int format() const;           // /parameters@myxo_format of the file (append keeps an older file's)
   void close();                 // idempotent; write() after close() throws
   ~TrajectoryWriter();
   TrajectoryWriter(TrajectoryWriter&&) noexcept;
@@ -60,6 +64,8 @@ class TrajectoryReader {
   // Throws std::runtime_error("<path>: not an H5MD myxo trajectory: ...") or "<path>: cannot open: ...".
   explicit TrajectoryReader(const std::string& path);
   const TrajectoryMeta& meta() const;
+  int dimension() const;               // the run's dimension, 2 or 3 (= meta().dims; read() gives that many columns)
+  int format() const;                  // /parameters@myxo_format: 1 (2D columns) or 2 (3 columns)
   int frames() const;                  // number of complete frames (min over all dataset lengths)
   std::vector<double> times() const;   // s, one per complete frame
   std::vector<int64_t> steps() const;  // integration step, one per complete frame
