@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev       # summary.json and analysis.json
   gnuplot-nox              # PNG plots of analysis time series
   ffmpeg                   # OpenCV's FFmpeg backend; ffprobe for checking movies
+  python3-mdanalysis python3-h5py  # CTest `mdanalysis`: trajectories must open in MDAnalysis's H5MD reader
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -29,3 +29,13 @@ endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:myxo>
   ${CMAKE_CURRENT_BINARY_DIR}/cli_scratch)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios")
+
+# A trajectory written by `myxo run` opens in MDAnalysis's H5MD reader (atoms, frames, positions,
+# box, times). Needs a python3 that imports MDAnalysis and h5py (Debian python3-mdanalysis,
+# python3-h5py): /usr/bin/python3 first, since a python3 earlier on PATH (pyenv, venv) does not
+# see Debian's packages.
+find_program(MYXO_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(MYXO_PYTHON3 NAMES python3)
+add_test(NAME mdanalysis COMMAND ${MYXO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mdanalysis_test.py
+  $<TARGET_FILE:myxo> ${CMAKE_CURRENT_BINARY_DIR}/mdanalysis_scratch)
+set_tests_properties(mdanalysis PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios")
