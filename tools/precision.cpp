@@ -91,7 +91,7 @@ PrecisionRun run_one(const Scenario& base, uint64_t seed, const std::string& int
   run.seed = seed;
   Scenario s = base;
   s.seed = seed;
-  ModelParams m = resolve_model(s);
+  ModelParams m = s.model;
   m.solver.integrator = integrator;
   m.solver.atol = atol;
   Simulation sim(m, initial_population(s, m), s.seed, threads);
