@@ -288,13 +288,7 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
   }
   if (a.scenario.empty()) throw std::invalid_argument("precision: give a scenario (or --replot DIR)");
   const Scenario s = load(a);
-  PrecisionOptions o;
-  o.integrators = p.integrators;
-  o.atols = p.atols;
-  o.reference_integrator = p.reference_integrator;
-  o.reference_atol = p.reference_atol;
-  o.horizon = p.horizon;
-  o.seeds = p.seeds;
+  PrecisionOptions o = p;
   o.threads = a.threads < 0 ? 1 : a.threads;
   if (o.threads == 0) o.threads = omp_get_max_threads();
   validate_precision_options(s, o);

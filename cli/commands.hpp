@@ -2,6 +2,8 @@
 #include <string>
 #include <vector>
 
+#include "myxo/precision.hpp"
+
 namespace myxo::cli {
 
 struct ScenarioArgs {
@@ -26,13 +28,7 @@ int cmd_analyze(const std::string& trajectory, const std::string& out_dir, doubl
                 const std::string& orientation, bool plots);
 int cmd_sweep(const std::string& spec_path, const std::string& out_dir);
 
-struct PrecisionArgs {
-  std::vector<std::string> integrators{"dopri5", "rosenbrock"};
-  std::vector<double> atols{2.5e-9, 2.5e-10, 2.5e-11, 2.5e-12};  // m
-  std::string reference_integrator = "dopri5";
-  double reference_atol = 2.5e-13;  // m
-  double horizon = 10;              // s
-  int seeds = 3;
+struct PrecisionArgs : PrecisionOptions {  // the options as myxo_tools takes them (threads: ScenarioArgs')
   bool plot = true;
   std::string replot;  // a finished --out directory: plot it again, run nothing
 };

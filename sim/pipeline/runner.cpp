@@ -171,14 +171,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     result.stats = sim->stats();
     steps_at_frame = step_base + result.stats.accepted;
     if (writer) {
-      const ResumeState rs = sim->resume_state();
-      Checkpoint ck;
-      ck.time = rs.time;
-      ck.step = steps_at_frame;
-      ck.next_step_size = rs.next_step;
-      ck.rng_state = rs.rng_state;
-      ck.t_last_reversal = rs.t_last_reversal;
-      ck.T_R = rs.T_R;
+      ResumeState rs = sim->resume_state();
+      const Checkpoint ck{rs.time, steps_at_frame, rs.next_step, rs.rng_state, std::move(rs.t_last_reversal),
+                          std::move(rs.T_R)};
       writer->write(f, steps_at_frame, &ck);
     }
     ++result.frames;

@@ -114,13 +114,10 @@ std::vector<SKey> core_keys() {
     sd.excludes = "reversal.sd_fraction";
     k.push_back(sd);
     // Read after reversal.mean: sd = sd_fraction * mean (thesis 4.2: "0.2T_R").
-    SKey f;
-    f.path = "reversal.sd_fraction";
-    f.type = KeyType::Real;
-    f.range = Range::at_least(0);
-    f.note = "sd = sd_fraction * mean; at most one of reversal.sd, reversal.sd_fraction";
-    f.thesis = "4.2";
-    f.doc = "standard deviation as a fraction of the mean";
+    SKey f = real_key<S>("reversal.sd_fraction", unit::none, Range::at_least(0),
+                         [](S& s) -> double& { return s.model.reversal.sd; }, "4.2",
+                         "standard deviation as a fraction of the mean",
+                         "sd = sd_fraction * mean; at most one of reversal.sd, reversal.sd_fraction");
     f.excludes = "reversal.sd";
     f.set = [](S& s, const KeyValue& v) { s.model.reversal.sd = std::get<double>(v) * s.model.reversal.mean; };
     k.push_back(input_only(f));
@@ -154,14 +151,10 @@ std::vector<SKey> core_keys() {
                             "2.3", "side of the square", "at least 2 cell.length; exactly one of domain.side, domain.density");
     side.excludes = "domain.density";
     k.push_back(side);
-    SKey rho;
-    rho.path = "domain.density";
-    rho.type = KeyType::Real;
-    rho.unit = per_cm2;
-    rho.range = Range::positive();
-    rho.note = "periodic only; exactly one of domain.side, domain.density";
-    rho.thesis = "2.3";
-    rho.doc = "cell density: side = sqrt(init.cells / density)";
+    SKey rho = real_key<S>("domain.density", per_cm2, Range::positive(),
+                           [](S& s) -> double& { return s.model.domain.side; }, "2.3",
+                           "cell density: side = sqrt(init.cells / density)",
+                           "periodic only; exactly one of domain.side, domain.density");
     rho.excludes = "domain.side";
     rho.set = [](S& s, const KeyValue& v) { s.model.domain.side = std::sqrt(s.init.cells / std::get<double>(v)); };
     k.push_back(input_only(rho));
@@ -220,15 +213,7 @@ std::vector<SKey> core_keys() {
 
 SKey lift(const Key<ModelParams>& law) {
   SKey k;
-  k.path = law.path;
-  k.type = law.type;
-  k.unit = law.unit;
-  k.range = law.range;
-  k.note = law.note;
-  k.choices = law.choices;
-  k.thesis = law.thesis;
-  k.doc = law.doc;
-  k.excludes = law.excludes;
+  static_cast<KeyInfo&>(k) = law;
   k.get = [g = law.get](const S& s) { return g(s.model); };
   k.set = [st = law.set](S& s, const KeyValue& v) { st(s.model, v); };
   return k;

@@ -56,8 +56,8 @@ struct Range {
 
 using KeyValue = std::variant<double, long long, bool, std::string>;
 
-template <class Target>
-struct Key {
+// What a key is, whatever it is stored in.
+struct KeyInfo {
   std::string path;   // dotted: "cell.k_linear"
   KeyType type = KeyType::Real;
   Unit unit = unit::none;
@@ -67,6 +67,10 @@ struct Key {
   std::string thesis; // where the thesis states it ("Table 2.1", "3.2"); "" = not in the thesis
   std::string doc;    // what it is
   std::string excludes;  // a key that may not be given with this one; an override replaces it
+};
+
+template <class Target>
+struct Key : KeyInfo {
   // The SI value in the target (nullopt: not set, e.g. an input-only key that was not given).
   std::function<std::optional<KeyValue>(const Target&)> get;
   // Stores the SI value (numbers already multiplied by unit.si).
