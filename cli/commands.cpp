@@ -82,7 +82,7 @@ void ensure_parent(const std::string& path) {
 }
 
 void print_stats(const Scenario& s, const RunResult& r) {
-  const double sim_min = (r.simulated - r.started) / 60.0;  // this invocation's, like the wall time
+  const double sim_min = units::to_min(r.simulated - r.started);  // this invocation's, like the wall time
   std::printf("%s: %.2f simulated min in %.1f s wall (%.2f s per simulated min); %ld accepted, %ld rejected steps, "
               "%ld rhs evaluations, %ld reversals, %d frames\n",
               s.name.c_str(), sim_min, r.stats.wall_seconds, sim_min > 0 ? r.stats.wall_seconds / sim_min : 0.0,
@@ -198,7 +198,7 @@ int cmd_render(const std::string& trajectory, const RenderArgs& ra, const std::s
                                        [t](double x, double y) { return std::abs(x - t) < std::abs(y - t); });
     const int index = static_cast<int>(best - times.begin());
     render::write_png(out, renderer.draw(frame_at(index)));
-    std::printf("wrote %s (frame %d at %.2f min)\n", out.c_str(), index, times[index] / 60.0);
+    std::printf("wrote %s (frame %d at %.2f min)\n", out.c_str(), index, units::to_min(times[index]));
     return 0;
   }
   install_interrupt_handler();
@@ -249,11 +249,11 @@ int cmd_analyze(const std::string& trajectory, const std::string& out_dir, doubl
   const analysis::AnalyzeSummary a = analysis::analyze_trajectory(trajectory, o);
   std::printf("%s: %d of %d frames analysed (from %.1f min): mean alignment C = %.3f, mean speed / v_b = %.3f, "
               "mean max cluster size = %.1f\n",
-              trajectory.c_str(), a.frames_analysed, a.frames_total, a.t_first_s / 60.0, a.mean_alignment,
+              trajectory.c_str(), a.frames_analysed, a.frames_total, units::to_min(a.t_first_s), a.mean_alignment,
               a.mean_speed_over_vb, a.mean_max_cluster_size);
   if (a.autocorrelation_done)
     std::printf("orientation autocorrelation decay time: %s\n",
-                a.decay.reached ? (std::to_string(a.decay.time / 60.0) + " min").c_str() : "not reached");
+                a.decay.reached ? (std::to_string(units::to_min(a.decay.time)) + " min").c_str() : "not reached");
   std::printf("wrote %s/timeseries.csv, analysis.json%s\n", out_dir.c_str(), plots ? " and PNG plots" : "");
   return 0;
 }

@@ -6,6 +6,8 @@
 #include <csignal>
 #include <cstdio>
 
+#include "myxo/units.hpp"
+
 namespace myxo::cli {
 
 namespace {
@@ -32,14 +34,14 @@ void Progress::update(double t) {
   last_ = now;
   const double wall = std::chrono::duration<double>(now - start_).count();
   const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
-  const double rate = wall > 0 ? (t / 60.0) / wall : 0.0;  // simulated min per wall s
-  const double eta = rate > 0 ? (t_end_ - t) / 60.0 / rate : 0.0;
+  const double rate = wall > 0 ? units::to_min(t) / wall : 0.0;  // simulated min per wall s
+  const double eta = rate > 0 ? units::to_min(t_end_ - t) / rate : 0.0;
   constexpr int width = 30;
   const int filled = static_cast<int>(frac * width + 0.5);
   std::string bar(filled, '#');
   bar.resize(width, ' ');
   std::fprintf(stderr, "\r%s [%s] %6.1f/%.1f min  %.2f sim-min/s  ETA %d:%02d ", label_.c_str(), bar.c_str(),
-               t / 60.0, t_end_ / 60.0, rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+               units::to_min(t), units::to_min(t_end_), rate, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
   std::fflush(stderr);
 }
 

@@ -14,6 +14,7 @@
 
 #include "myxo/h5md.hpp"
 #include "myxo/output.hpp"
+#include "myxo/units.hpp"
 
 namespace myxo::analysis {
 
@@ -116,7 +117,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
       s.t_last_s = f.time;
       ++s.frames_analysed;
       Row row{};
-      row.time_min = f.time / 60;
+      row.time_min = units::to_min(f.time);
       row.alignment = alignment(f, opt.orientation);
       row.speed_over_vb = speed / opt.v_b;
       sum_C += row.alignment;
@@ -172,7 +173,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
     s.mean_clustered_fraction = sum_cf / n;
     s.stability = stab.result();
     const double dt = s.frames_analysed > 1 ? (s.t_last_s - s.t_first_s) / (s.frames_analysed - 1) : 0.0;
-    s.stability_minutes = s.stability.mean_residence_frames * dt / 60;
+    s.stability_minutes = units::to_min(s.stability.mean_residence_frames * dt);
   }
   if (acorr_ok && acorr && acorr->frames() >= 2) {
     ac = acorr->result();
@@ -203,7 +204,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
   if (s.autocorrelation_done) {
     std::ostringstream o;
     o << "lag_min,orientation_autocorrelation\n";
-    for (size_t l = 0; l < ac.C.size(); ++l) o << num(static_cast<double>(l) * ac.dt / 60) << ',' << num(ac.C[l]) << '\n';
+    for (size_t l = 0; l < ac.C.size(); ++l) o << num(units::to_min(static_cast<double>(l) * ac.dt)) << ',' << num(ac.C[l]) << '\n';
     output::write_file_atomic(acs, o.str());
   }
 
@@ -220,7 +221,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
   j["frames_total"] = s.frames_total;
   j["frames_analysed"] = s.frames_analysed;
   j["cells"] = s.cells;
-  j["window_min"] = {s.t_first_s / 60, s.t_last_s / 60};
+  j["window_min"] = {units::to_min(s.t_first_s), units::to_min(s.t_last_s)};
   j["mean_alignment"] = s.mean_alignment;
   j["mean_speed_over_vb"] = jnum(s.mean_speed_over_vb);
   j["speed_source"] = s.speed_frames == 0 ? "none" : (s.speed_from_velocity ? "velocity" : "displacement");
@@ -239,7 +240,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
                           {"note", s.autocorrelation_note},
                           {"threshold", 0.05},
                           {"decay_reached", s.decay.reached},
-                          {"decay_time_min", s.decay.reached ? jnum(s.decay.time / 60) : nlohmann::json(nullptr)}};
+                          {"decay_time_min", s.decay.reached ? jnum(units::to_min(s.decay.time)) : nlohmann::json(nullptr)}};
   if (s.two_cell)
     j["two_cell"] = {{"C_t2", s.collision.C_t2},
                      {"C_initial", s.collision.C_initial},

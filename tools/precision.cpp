@@ -13,6 +13,7 @@
 #include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/simulation.hpp"
+#include "myxo/units.hpp"
 #include "precision_internal.hpp"
 
 namespace myxo {
@@ -70,7 +71,7 @@ void position_error(PrecisionRun& run, const Snapshot& a, const Snapshot& ref, i
     Eigen::Vector2d d = a.r.row(p) - ref.r.row(p);
     if (box > 0)
       for (int k = 0; k < 2; ++k) d[k] -= box * std::round(d[k] / box);  // minimum image
-    const double e = d.norm() * 1e6;
+    const double e = units::to_um(d.norm());
     const size_t c = static_cast<size_t>(p / N);
     run.pos_err_max_um = std::max(run.pos_err_max_um, e);
     // t_LR <= 0: the cell has not reversed yet (initial phases are negative, docs/MODEL.md D9)

@@ -27,6 +27,7 @@
 #include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/scenario.hpp"
+#include "myxo/units.hpp"
 #include "sweep_internal.hpp"
 
 namespace myxo {
@@ -104,7 +105,7 @@ bool analysis_current(const fs::path& dir, const SweepSpec& spec) {
     const nlohmann::json a = nlohmann::json::parse(read_text(p));
     const nlohmann::json& o = a.at("options");
     return o.at("orientation").get<std::string>() == orientation_name(spec.orientation) &&
-           std::abs(o.at("skip_s").get<double>() - spec.skip_min * 60) <= 1e-9 * (1 + spec.skip_min * 60);
+           std::abs(o.at("skip_s").get<double>() - spec.skip_min * units::minute) <= 1e-9 * (1 + spec.skip_min * units::minute);
   } catch (const std::exception&) {
     return false;
   }
@@ -176,7 +177,7 @@ void run_one(const SweepSpec& spec, Job& job) {
   analysis::AnalyzeOptions ao;
   ao.orientation = spec.orientation == "leading" ? analysis::Orientation::LeadingSegment
                                                  : analysis::Orientation::PoleToPole;
-  ao.skip_s = spec.skip_min * 60;
+  ao.skip_s = spec.skip_min * units::minute;
   ao.out_dir = (dir / "analysis").string();
   ao.plots = false;
   ao.v_b = s.model.cell.v_b;

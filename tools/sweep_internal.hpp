@@ -21,7 +21,7 @@ std::string display_text(const std::string& text);
 // Analysis orientation name of a spec's orientation ("pole" -> "pole_to_pole"); "" if unknown.
 std::string orientation_name(const std::string& o);
 
-// User units of the scenario keys a sweep is likely to vary (docs/SCENARIOS.md); "" = none.
+// The user unit of a scenario key, from the scenario schema ("" = none).
 std::string unit_of(const std::string& key);
 
 // One expanded run with the axis value texts (for overrides) next to the row.

@@ -52,19 +52,7 @@ std::string orientation_name(const std::string& o) {
   return "";
 }
 
-std::string unit_of(const std::string& key) {
-  static const std::map<std::string, std::string> units = {
-      {"cell.length", "um"},        {"cell.width", "um"},          {"cell.k_linear", "N/m"},
-      {"cell.bending", "J*m"},      {"cell.k_angular", "N*m"},     {"cell.k_contact", "N/m"},
-      {"cell.engine_force", "pN"},  {"cell.speed", "um/min"},      {"reversal.mean", "min"},
-      {"reversal.sd", "min"},       {"domain.side", "um"},         {"domain.density", "cm^-2"},
-      {"solver.atol", "m"},         {"solver.max_step", "s"},      {"solver.initial_step", "s"},
-      {"solver.min_step", "s"},     {"init.square", "um"},         {"init.angle", "deg"},
-      {"output.duration", "min"},   {"output.frame_interval", "min"}, {"init.cells", "cells"},
-  };
-  auto it = units.find(key);
-  return it == units.end() ? "" : it->second;
-}
+std::string unit_of(const std::string& key) { return scenario_key_unit(key); }
 
 std::vector<Job> expand_jobs(const SweepSpec& spec, const std::string& out_dir) {
   for (const auto& [k, vals] : spec.axes)

@@ -327,6 +327,11 @@ std::string scenarios_dir() {
   return MYXO_SCENARIO_DIR;
 }
 
+std::string scenario_key_unit(const std::string& key) {
+  const SKey* k = schema::find(key);
+  return k ? k->unit.name : "";
+}
+
 std::vector<std::string> scenario_keys() {
   std::vector<std::string> out;
   for (const SKey& k : schema::keys()) out.push_back(k.path);

@@ -128,6 +128,7 @@ std::vector<SKey> core_keys() {
   k.back().set = [](S& s, const KeyValue& v) { s.init.kind = init_kind(std::get<std::string>(v)); };
   k.push_back(int_key<S>("init.cells", Range::between(1, 1000000), [](S& s) -> int& { return s.init.cells; }, "2.3",
                          "number of cells", "straight: 1, two-random: 2"));
+  k.back().unit = Unit{"cells", 1.0};
   k.push_back(real_key<S>("init.offset", unit::none, Range::between(0, 1),
                           [](S& s) -> double& { return s.init.offset_fraction; }, "2.3",
                           "straight: trailing particle offset", "fraction of cell.width"));

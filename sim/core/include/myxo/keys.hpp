@@ -79,9 +79,12 @@ struct Key : KeyInfo {
 
 // The allowed text of a key, as printed in errors and in docs/SCENARIOS.md: "> 0 N/m",
 // "2 .. 100", ">= 0 min (at most one of ...)", "distributed, rear".
-inline std::string format_number(double v) {  // %g
+inline std::string format_number(double v) {  // %g; whole numbers up to 1e9 in full
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
+  if (std::abs(v) < 1e9 && v == std::floor(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
 

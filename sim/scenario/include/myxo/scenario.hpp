@@ -90,6 +90,9 @@ std::string scenarios_dir();
 // Every key the scenario schema knows, dotted ("cell.speed"), in schema order: the core's, then
 // each registered force law's.
 std::vector<std::string> scenario_keys();
+// The user unit of a key as the schema states it ("um", "pN", "degrees"; "" for a key without a
+// unit or an unknown key).
+std::string scenario_key_unit(const std::string& key);
 // The key tables of docs/SCENARIOS.md (Markdown, one table per section), from the schema.
 std::string scenario_keys_markdown();
 
