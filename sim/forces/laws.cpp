@@ -16,6 +16,33 @@ const std::vector<const ForceLaw*>& force_laws() {
   return laws;
 }
 
+Key<ModelParams> law_value_key(std::string path, KeyType type, Unit u, Range range, double fallback,
+                               std::string thesis, std::string doc, std::string note) {
+  Key<ModelParams> k;
+  k.path = std::move(path);
+  k.type = type;
+  k.unit = u;
+  k.range = range;
+  k.note = std::move(note);
+  k.thesis = std::move(thesis);
+  k.doc = std::move(doc);
+  const std::string key = k.path;
+  const bool boolean = type == KeyType::Boolean;
+  k.get = [key, fallback, boolean](const ModelParams& m) -> std::optional<KeyValue> {
+    const double v = law_value(m, key, fallback);
+    return boolean ? KeyValue(v != 0) : KeyValue(v);
+  };
+  k.set = [key, boolean](ModelParams& m, const KeyValue& v) {
+    m.law_values[key] = boolean ? (std::get<bool>(v) ? 1.0 : 0.0) : std::get<double>(v);
+  };
+  return k;
+}
+
+double law_value(const ModelParams& m, const std::string& path, double fallback) {
+  const auto it = m.law_values.find(path);
+  return it == m.law_values.end() ? fallback : it->second;
+}
+
 const ForceLaw* find_force_law(const std::string& name) {
   for (const ForceLaw* law : force_laws())
     if (name == law->name()) return law;

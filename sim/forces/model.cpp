@@ -12,7 +12,10 @@ Model::Model(const ModelParams& params)
     if (!law->needed(p_)) continue;
     std::unique_ptr<ForceTerm> term = law->make(p_);
     if (!term) continue;  // a mobility rule (LateralRestriction)
-    grid_needed_ |= term->needs_grid();
+    if (term->needs_grid()) {
+      grid_needed_ = true;
+      grid_reach_ = std::max(grid_reach_, term->reach());
+    }
     terms_.push_back(std::move(term));
   }
 }
@@ -30,7 +33,7 @@ void Model::prepare(const Population& pop, const Positions& r) {
     axes_.t.resize(n, 2);
     axes_.n.resize(n, 2);
   }
-  if (grid_needed_) grid_.build(pop, r, p_.cell.W, p_.domain.periodic ? p_.domain.side : 0.0);
+  if (grid_needed_) grid_.build(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0);
   ++evaluations_;
 }
 

@@ -54,8 +54,11 @@ class ForceTerm {
                               std::vector<double>& /*out*/) const {
     return false;
   }
-  // Whether add() reads ctx.grid (the broad phase is built only when some term does).
+  // Whether add() reads ctx.grid (the broad phase is built only when some term does), and the
+  // largest segment distance at which it acts (the grid finds every pair closer than the largest
+  // reach of the scene's terms).
   virtual bool needs_grid() const { return false; }
+  virtual double reach() const { return 0; }
 };
 
 // A key's problem found by a law's conversion: the reader adds the file and the allowed text.
@@ -78,6 +81,13 @@ class ForceLaw {
   // The force term; nullptr for laws that act on the mobility instead (LateralRestriction).
   virtual std::unique_ptr<ForceTerm> make(const ModelParams& m) const = 0;
 };
+
+// A key of a law that keeps its value in ModelParams::law_values (a law added without a field in
+// params.hpp): Real or Boolean (stored as 0 / 1), SI default `fallback` when not given.
+Key<ModelParams> law_value_key(std::string path, KeyType type, Unit u, Range range, double fallback,
+                               std::string thesis, std::string doc, std::string note = "");
+// Its value: the scenario's, else the fallback.
+double law_value(const ModelParams& m, const std::string& path, double fallback);
 
 // Every registered law, in registration order (which is the order forces are summed in).
 const std::vector<const ForceLaw*>& force_laws();

@@ -84,6 +84,7 @@ class Model {
   std::vector<std::unique_ptr<ForceTerm>> terms_;
   AnisotropicDrag drag_;
   bool grid_needed_ = false;  // some term reads the broad phase
+  double grid_reach_ = 0;     // the largest reach of the terms that read it (m)
   NeighbourGrid grid_;
   BodyAxes axes_;
   Positions F_;
