@@ -16,7 +16,6 @@ namespace {
 
 using S = Scenario;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-const Unit per_cm2{"cm^-2", 1e4};
 
 SKey text_key(std::string path, std::string note, std::string doc, std::string& (*field)(S&)) {
   SKey k;
@@ -152,7 +151,7 @@ std::vector<SKey> core_keys() {
                             "2.3", "side of the square", "at least 2 cell.length; exactly one of domain.side, domain.density");
     side.excludes = "domain.density";
     k.push_back(side);
-    SKey rho = real_key<S>("domain.density", per_cm2, Range::positive(),
+    SKey rho = real_key<S>("domain.density", unit::per_cm2, Range::positive(),
                            [](S& s) -> double& { return s.model.domain.side; }, "2.3",
                            "cell density: side = sqrt(init.cells / density)",
                            "periodic only; exactly one of domain.side, domain.density");

@@ -14,6 +14,8 @@
 #include <variant>
 #include <vector>
 
+#include "myxo/units.hpp"
+
 namespace myxo {
 
 enum class KeyType { Real, Integer, Boolean, Text, Choice };
@@ -24,13 +26,14 @@ struct Unit {
   double si = 1.0;
 };
 
-namespace unit {
+namespace unit {  // the factors are units.hpp's: the one place user units become SI
 inline constexpr Unit none{"", 1.0};
-inline constexpr Unit um{"um", 1e-6};
-inline constexpr Unit pN{"pN", 1e-12};
-inline constexpr Unit minute{"min", 60.0};
-inline constexpr Unit degree{"degrees", 3.14159265358979323846 / 180.0};
-inline constexpr Unit um_per_min{"um/min", 1e-6 / 60.0};
+inline constexpr Unit um{"um", units::um};
+inline constexpr Unit pN{"pN", units::pN};
+inline constexpr Unit minute{"min", units::minute};
+inline constexpr Unit degree{"degrees", units::degree};
+inline constexpr Unit um_per_min{"um/min", units::um_per_min};
+inline constexpr Unit per_cm2{"cm^-2", units::per_cm2};
 inline constexpr Unit N_per_m{"N/m", 1.0};
 inline constexpr Unit N_m{"N*m", 1.0};
 inline constexpr Unit J_m{"J*m", 1.0};
