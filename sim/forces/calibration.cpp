@@ -14,7 +14,7 @@ namespace {
 // Internal spring forces of one straight-along-x cell.
 Positions spring_forces(const Population& pop, const Positions& r, const LinearSpring& ls,
                         const AngularSpring& as) {
-  Positions F = Positions::Zero(r.rows(), 2);
+  Positions F = Positions::Zero(r.rows(), r.cols());
   BodyAxes fr;  // springs do not read the axes
   const ForceContext ctx{pop, r, fr, nullptr};
   ls.add(ctx, 0, 1, F);

@@ -24,11 +24,12 @@ std::vector<std::string> Model::term_names() const {
 }
 
 void Model::prepare(const Population& pop, const Positions& r) {
-  const auto n = r.rows();
-  if (F_.rows() != n) {
-    F_.resize(n, 2);
-    axes_.t.resize(n, 2);
-    axes_.n.resize(n, 2);
+  const auto n = r.rows(), d = r.cols();
+  if (F_.rows() != n || F_.cols() != d) {
+    F_.resize(n, d);
+    axes_.t.resize(n, d);
+    axes_.n.resize(n, d);
+    axes_.b.resize(d == 3 ? n : 0, d);
   }
   if (grid_needed_) grid_.build(pop, r, p_.cell.W, p_.domain.periodic ? p_.domain.side : 0.0);
   ++evaluations_;
@@ -51,7 +52,7 @@ constexpr int kMinParallelBlocks = 8;
 
 void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
   prepare(pop, r);
-  if (v.rows() != r.rows()) v.resize(r.rows(), 2);
+  if (v.rows() != r.rows() || v.cols() != r.cols()) v.resize(r.rows(), r.cols());
   const int cells = pop.cells(), N = pop.N;
   const int blocks = (cells + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
@@ -82,7 +83,7 @@ std::string Model::dominant_term(const Population& pop, const Positions& r, int 
   std::string best = "none";
   double best_f = -1;
   for (const auto& t : terms_) {
-    Positions F = Positions::Zero(r.rows(), 2);
+    Positions F = Positions::Zero(r.rows(), r.cols());
     t->add(ctx, cell, cell + 1, F);
     const auto rows = F.middleRows(static_cast<Eigen::Index>(cell) * pop.N, pop.N);
     if (!rows.allFinite()) return t->name() + " (non-finite pN)";  // the first non-finite term is the culprit
@@ -108,7 +109,7 @@ void Model::engine_forces(const Population& pop, const Positions& r, Positions& 
   prepare(pop, r);
   const int cells = pop.cells();
   compute_body_axes(pop, r, 0, cells, axes_, p_.rules);
-  F_engine = Positions::Zero(r.rows(), 2);
+  F_engine = Positions::Zero(r.rows(), r.cols());
   const ForceContext ctx = context(pop, r);
   for (size_t k = 0; k < terms_.size(); ++k)
     if (terms_[k]->engine()) terms_[k]->add(ctx, 0, cells, F_engine);
@@ -125,11 +126,11 @@ EnergyTerms Model::potential_energy(const Population& pop, const Positions& r) {
 
 Model::Power Model::power(const Population& pop, const Positions& r) {
   prepare(pop, r);
-  const auto n = r.rows();
-  if (Fe_.rows() != n) {
-    Fe_.resize(n, 2);
-    Fc_.resize(n, 2);
-    v_.resize(n, 2);
+  const auto n = r.rows(), d = r.cols();
+  if (Fe_.rows() != n || Fe_.cols() != d) {
+    Fe_.resize(n, d);
+    Fc_.resize(n, d);
+    v_.resize(n, d);
   }
   const int cells = pop.cells(), N = pop.N;
   const int blocks = (cells + kBlock - 1) / kBlock;
@@ -162,22 +163,28 @@ Model::Power Model::power(const Population& pop, const Positions& r) {
   return out;
 }
 
-bool Model::degenerate_geometry(const Population& pop, const Positions& r) const {
-  const int N = pop.N;
-  const double short2 = 0.01 * p_.cell.l0() * p_.cell.l0();  // (l0/10)^2
-  const double c = std::cos(0.01), c2 = c * c;                // a bend within 0.01 rad of pi
+namespace {
+template <int D>
+bool degenerate(const Positions& r, int N, double l0) {
+  const double short2 = 0.01 * l0 * l0;            // (l0/10)^2
+  const double c = std::cos(0.01), c2 = c * c;      // a bend within 0.01 rad of pi
   const Eigen::Index rows = r.rows();
   for (Eigen::Index a = 0; a + 1 < rows; ++a) {
     if ((a + 1) % N == 0) continue;  // the last particle of a cell
-    const Eigen::RowVector2d l1 = r.row(a + 1) - r.row(a);
+    const VecD<D> l1 = at<D>(r, a + 1) - at<D>(r, a);
     const double n1 = l1.squaredNorm();
     if (n1 < short2) return true;  // (a non-finite state is not degenerate: the integrator rejects it)
     if ((a + 2) % N == 0) continue;    // no second segment in this cell
-    const Eigen::RowVector2d l2 = r.row(a + 2) - r.row(a + 1);
+    const VecD<D> l2 = at<D>(r, a + 2) - at<D>(r, a + 1);
     const double dot = l1.dot(l2);
     if (dot < 0 && dot * dot > c2 * n1 * l2.squaredNorm()) return true;
   }
   return false;
+}
+}  // namespace
+
+bool Model::degenerate_geometry(const Population& pop, const Positions& r) const {
+  return with_dim(r.cols(), [&](auto D) { return degenerate<D.value>(r, pop.N, p_.cell.l0()); });
 }
 
 }  // namespace myxo

@@ -31,13 +31,22 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   my_.resize(nseg);
   std::vector<double>& mx = mx_;
   std::vector<double>& my = my_;
+  const bool three = r.cols() == 3;
+  mz_.resize(three ? nseg : 0);
   double longest = 0;
   for (int c = 0; c < cells; ++c) {
     for (int i = 0; i < spc_; ++i) {
       const int p = c * N + i, s = c * spc_ + i;
-      const Eigen::Vector2d a = r.row(p), b = r.row(p + 1);
-      longest = std::max(longest, (b - a).squaredNorm());
-      double x = 0.5 * (a.x() + b.x()), y = 0.5 * (a.y() + b.y());
+      const double ax = r(p, 0), ay = r(p, 1), bx = r(p + 1, 0), by = r(p + 1, 1);
+      const double ex = bx - ax, ey = by - ay;
+      if (three) {
+        const double az = r(p, 2), bz = r(p + 1, 2), ez = bz - az;
+        longest = std::max(longest, ex * ex + ey * ey + ez * ez);
+        mz_[s] = 0.5 * (az + bz);
+      } else {
+        longest = std::max(longest, ex * ex + ey * ey);
+      }
+      double x = 0.5 * (ax + bx), y = 0.5 * (ay + by);
       if (periodic_) {
         x -= std::floor(x / box) * box;
         y -= std::floor(y / box) * box;
@@ -86,6 +95,9 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
     mx_sorted_[k] = mx[sorted_[k]];
     my_sorted_[k] = my[sorted_[k]];
   }
+  mz_sorted_.resize(three ? nseg : 0);
+  if (three)
+    for (int k = 0; k < nseg; ++k) mz_sorted_[k] = mz_[sorted_[k]];
 }
 
 }  // namespace myxo

@@ -1,5 +1,6 @@
 #include "myxo/init.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -166,12 +167,31 @@ Population from_positions(int N, const std::vector<double>& xy, const std::vecto
 }
 
 Population from_frame(const Frame& f) {
-  if (f.dims != 2) throw std::runtime_error("initial frame: only 2D frames can start a 2D run");
-  std::vector<int> dir(f.direction.begin(), f.direction.end());
-  return from_positions(f.N, f.position, dir);
+  if (f.dims == 2) {
+    std::vector<int> dir(f.direction.begin(), f.direction.end());
+    return from_positions(f.N, f.position, dir);
+  }
+  if (f.dims != 3) throw std::runtime_error("initial frame: dims must be 2 or 3, got " + std::to_string(f.dims));
+  if (f.N < 2 || f.position.size() % (3 * static_cast<size_t>(f.N)) != 0)
+    throw std::runtime_error("initial frame: expected cells x N x 3 coordinates");
+  const int cells = f.cells();
+  if (static_cast<int>(f.direction.size()) != cells)
+    throw std::runtime_error("initial frame: one engine direction per cell expected");
+  Population pop;
+  pop.resize(cells, f.N, 3);
+  std::copy(f.position.begin(), f.position.end(), pop.r.data());
+  for (int c = 0; c < cells; ++c) {
+    if (f.direction[c] != 1 && f.direction[c] != -1)
+      throw std::runtime_error("initial frame: engine direction must be +1 or -1");
+    pop.ke[c] = f.direction[c];
+  }
+  return pop;
 }
 
-double min_separation(const Population& pop, double box) {
+namespace {
+template <int D>
+double min_separation_d(const Population& pop, double box) {
+  using V = VecD<D>;
   NeighbourGrid grid;
   double reach = 0;
   for (int p = 0; p + 1 < pop.particles(); ++p) reach = std::max(reach, (pop.r.row(p + 1) - pop.r.row(p)).norm());
@@ -184,14 +204,19 @@ double min_separation(const Population& pop, double box) {
       const int cq = q / spc, j = q % spc;
       if (q <= s || (cq == cs && std::abs(i - j) < 2)) return;
       const int pq = cq * N + j;
-      const Eigen::Vector2d a1 = pop.r.row(ps), b1 = pop.r.row(ps + 1);
-      const Eigen::Vector2d shift = periodic_shift(a1, pop.r.row(pq).transpose(), box);
-      const ClosestPoints cp =
-          closest_points(a1, b1, pop.r.row(pq).transpose() + shift, pop.r.row(pq + 1).transpose() + shift);
+      const V a1 = at<D>(pop.r, ps), b1 = at<D>(pop.r, ps + 1);
+      const V shift = periodic_shift<D>(a1, at<D>(pop.r, pq), box);
+      const V a2 = at<D>(pop.r, pq) + shift, b2 = at<D>(pop.r, pq + 1) + shift;
+      const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
       best = std::min(best, std::sqrt(cp.dist2));
     });
   }
   return best;
+}
+}  // namespace
+
+double min_separation(const Population& pop, double box) {
+  return with_dim(pop.r.cols(), [&](auto D) { return min_separation_d<D.value>(pop, box); });
 }
 
 }  // namespace myxo::init

@@ -52,7 +52,7 @@ Dopri5::Dopri5(double atol, double max_step, double initial_step, double min_ste
 double Dopri5::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
   const auto rows = y.rows();
   for (Positions* k : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &ytmp_, &ynew_})
-    if (k->rows() != rows) k->resize(rows, 2);
+    if (k->rows() != rows || k->cols() != y.cols()) k->resize(rows, y.cols());
   if (!fsal_valid_) {
     sys.rhs(t, y, k1_);
     ++stats_.rhs_evaluations;

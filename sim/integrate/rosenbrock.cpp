@@ -93,7 +93,7 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
   const int n = static_cast<int>(y.size());
   const int br = sys.block_rows();
   const int rows = static_cast<int>(y.rows());
-  nb_ = (br > 0 && rows % br == 0) ? 2 * br : n;
+  nb_ = (br > 0 && rows % br == 0) ? static_cast<int>(y.cols()) * br : n;  // a block: br rows x D columns
   blocks_ = n / nb_;
   if (J_.rows() != nb_ || J_.cols() != n) J_.resize(nb_, n);
   if (static_cast<int>(lu_.size()) != blocks_) lu_.assign(blocks_, Eigen::PartialPivLU<Eigen::MatrixXd>(nb_));
@@ -174,7 +174,7 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
   const Tableau& T = tableau();
   const auto rows = y.rows();
   for (Positions* p : {&f0_, &ytmp_, &ftmp_, &fback_, &ynew_, &err_, &u_[0], &u_[1], &u_[2], &u_[3]})
-    if (p->rows() != rows) p->resize(rows, 2);
+    if (p->rows() != rows || p->cols() != y.cols()) p->resize(rows, y.cols());
   if (J_.cols() != y.size()) jac_age_ = -1;
   if (sys.degenerate(y)) return explicit_step(sys, t, y, h_max);
   was_explicit_ = false;

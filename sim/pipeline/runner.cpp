@@ -17,13 +17,14 @@ namespace myxo {
 
 namespace {
 
-TrajectoryMeta make_meta(const Scenario& s, const ModelParams& m, int cells, const std::string& params_json) {
+TrajectoryMeta make_meta(const Scenario& s, const ModelParams& m, const Population& pop, const std::string& params_json) {
   TrajectoryMeta meta;
-  meta.cells = cells;
+  meta.cells = pop.cells();
   meta.N = m.cell.N;
-  meta.dims = 2;
+  meta.dims = pop.dim;
   meta.periodic = m.domain.periodic;
   if (meta.periodic) meta.box[0] = meta.box[1] = m.domain.side;
+  if (meta.periodic && meta.dims == 3) meta.box[2] = m.domain.side;  // as Simulation::frame (docs/FORMAT.md)
   meta.width = m.cell.W;
   meta.scenario_text = s.resolved_toml;
   meta.parameters_json = params_json;
@@ -130,14 +131,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     sim = std::make_unique<Simulation>(m, std::move(pop), s.seed, s.threads);
     sim->restore(rs);
     writer = std::make_unique<TrajectoryWriter>(
-        TrajectoryWriter::append(opt.trajectory, rs.time, make_meta(s, m, sim->population().cells(), pjson)));
+        TrajectoryWriter::append(opt.trajectory, rs.time, make_meta(s, m, sim->population(), pjson)));
     next_frame = ck_frame + 1;
     result.resumed = true;
     result.started = result.simulated = rs.time;
   } else {
     sim = std::make_unique<Simulation>(m, initial_population(s, m), s.seed, s.threads);
     if (!opt.trajectory.empty())
-      writer = std::make_unique<TrajectoryWriter>(opt.trajectory, make_meta(s, m, sim->population().cells(), pjson));
+      writer = std::make_unique<TrajectoryWriter>(opt.trajectory, make_meta(s, m, sim->population(), pjson));
   }
 
   const long last = static_cast<long>(std::floor(duration / interval + 1e-9));

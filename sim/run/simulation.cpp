@@ -16,6 +16,9 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
       rng_(seed),
       threads_(threads > 0 ? threads : omp_get_max_threads()) {
   if (lateral_restriction_law().needed(params_)) restriction_ = std::make_unique<LateralRestriction>(params_.restriction);
+  if (pop_.r.cols() != 2 && pop_.r.cols() != 3)
+    throw std::invalid_argument("initial population has " + std::to_string(pop_.r.cols()) + " columns, not 2 or 3");
+  pop_.dim = static_cast<int>(pop_.r.cols());
   if (pop_.N != params.cell.N)
     throw std::invalid_argument("initial population has " + std::to_string(pop_.N) +
                                 " particles per cell, the model " + std::to_string(params.cell.N));
@@ -79,10 +82,20 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
   t_ = std::max(t_, t_end);
 }
 
+namespace {
+// How far particle p moved: std::hypot in 2D (as always), the Euclidean norm in 3D.
+double displacement(const Positions& now, const Positions& before, int p) {
+  const double dx = now(p, 0) - before(p, 0), dy = now(p, 1) - before(p, 1);
+  if (now.cols() == 2) return std::hypot(dx, dy);
+  const double dz = now(p, 2) - before(p, 2);
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+}  // namespace
+
 double Simulation::check_step(const Positions& before, double h) {
   double worst = 0;
   for (int p = 0; p < pop_.particles(); ++p) {
-    const double disp = std::hypot(pop_.r(p, 0) - before(p, 0), pop_.r(p, 1) - before(p, 1));
+    const double disp = displacement(pop_.r, before, p);
     if (!std::isfinite(disp)) {
       std::ostringstream why;
       why << "particle " << p % pop_.N << " has a non-finite position after a step of " << h << " s";
@@ -124,7 +137,7 @@ void Simulation::fail(const Positions& before, const std::string& why, int cell)
   if (cell < 0) {  // the cell that moved most
     double worst = -1;
     for (int p = 0; p < pop_.particles(); ++p) {
-      const double d = std::hypot(pop_.r(p, 0) - before(p, 0), pop_.r(p, 1) - before(p, 1));
+      const double d = displacement(pop_.r, before, p);
       if (d > worst) {
         worst = d;
         cell = p / pop_.N;
@@ -158,9 +171,10 @@ Frame Simulation::frame(bool with_velocity, bool with_segment_energy) {
   Frame f;
   f.time = t_;
   f.N = pop_.N;
-  f.dims = 2;
+  f.dims = static_cast<int>(pop_.r.cols());
   f.periodic = params_.domain.periodic;
   if (f.periodic) f.box[0] = f.box[1] = params_.domain.side;
+  if (f.periodic && f.dims == 3) f.box[2] = params_.domain.side;  // the writer's z edge; z itself never wraps
   f.width = params_.cell.W;
   f.position.assign(pop_.r.data(), pop_.r.data() + pop_.r.size());
   f.direction.assign(pop_.ke.begin(), pop_.ke.end());

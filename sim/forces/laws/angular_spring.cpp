@@ -12,41 +12,73 @@ namespace myxo {
 //   F_i = k^a alpha_i (l_i,y, -l_i,x) / l_i^2,  F_{i+2} = k^a alpha_i (l_{i+1},y, -l_{i+1},x) / l_{i+1}^2,
 //   F_{i+1} = -(F_i + F_{i+2}),
 // which is minus the gradient of (1/2) k^a alpha_i^2: linear and angular momentum are conserved.
-void AngularSpring::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+// In 3D (thesis 6.2, D27) alpha_i = atan2(|m_i|, l_i . l_{i+1}) >= 0 and the same forces are
+//   F_i = -k^a alpha_i (m_i x l_i) / (|m_i| l_i^2),  F_{i+2} = -k^a alpha_i (m_i x l_{i+1}) / (|m_i| l_{i+1}^2):
+// |l| times the unit vector perpendicular to l in the bending plane that straightens the bend,
+// again minus the gradient of (1/2) k^a alpha_i^2 (the 2D formula is its m = +-|m| z case).
+namespace {
+template <int D>
+void add_bends(const ForceContext& ctx, int first, int last, double k, double l_min2, Positions& F) {
+  using V = VecD<D>;
   const int N = ctx.pop.N;
   for (int c = first; c < last; ++c) {
     for (int i = 0; i + 2 < N; ++i) {
       const int a = c * N + i;
-      const Eigen::Vector2d l1 = ctx.r.row(a + 1) - ctx.r.row(a);
-      const Eigen::Vector2d l2 = ctx.r.row(a + 2) - ctx.r.row(a + 1);
+      const V l1 = at<D>(ctx.r, a + 1) - at<D>(ctx.r, a);
+      const V l2 = at<D>(ctx.r, a + 2) - at<D>(ctx.r, a + 1);
       const double n1 = l1.squaredNorm(), n2 = l2.squaredNorm();
       if (n1 <= 0 || n2 <= 0) continue;
-      const double alpha = signed_angle(l1, l2);
-      const double tau = k_ * alpha;
+      V fi, fk;
       // The lever arm is at least l_min: a spring just leaving zero length would otherwise
       // turn a finite torque into an unbounded force (D24). l_min = l0/10: never met at the
       // thesis's strains (a few %), so the force is the energy's gradient there.
-      const Eigen::Vector2d fi = (tau / std::max(n1, l_min2_)) * Eigen::Vector2d(l1.y(), -l1.x());
-      const Eigen::Vector2d fk = (tau / std::max(n2, l_min2_)) * Eigen::Vector2d(l2.y(), -l2.x());
-      F.row(a) += fi;
-      F.row(a + 2) += fk;
-      F.row(a + 1) -= fi + fk;
+      if constexpr (D == 2) {
+        const double alpha = signed_angle(l1, l2);
+        const double tau = k * alpha;
+        fi = (tau / std::max(n1, l_min2)) * Eigen::Vector2d(l1.y(), -l1.x());
+        fk = (tau / std::max(n2, l_min2)) * Eigen::Vector2d(l2.y(), -l2.x());
+      } else {
+        const Eigen::Vector3d m = l1.cross(l2);
+        const double lm = m.norm();
+        if (!(lm > 0)) continue;  // straight (or folded back): no bending plane, no force
+        const double tau = k * std::atan2(lm, l1.dot(l2)) / lm;
+        fi = (-tau / std::max(n1, l_min2)) * m.cross(l1);
+        fk = (-tau / std::max(n2, l_min2)) * m.cross(l2);
+      }
+      at<D>(F, a) += fi;
+      at<D>(F, a + 2) += fk;
+      at<D>(F, a + 1) -= fi + fk;
     }
   }
 }
 
-std::optional<double> AngularSpring::energy(const ForceContext& ctx, int first, int last) const {
+template <int D>
+double bend_energy(const ForceContext& ctx, int first, int last, double k) {
+  using V = VecD<D>;
   const int N = ctx.pop.N;
   double e = 0;
   for (int c = first; c < last; ++c)
     for (int i = 0; i + 2 < N; ++i) {
       const int a = c * N + i;
-      const Eigen::Vector2d l1 = ctx.r.row(a + 1) - ctx.r.row(a), l2 = ctx.r.row(a + 2) - ctx.r.row(a + 1);
+      const V l1 = at<D>(ctx.r, a + 1) - at<D>(ctx.r, a), l2 = at<D>(ctx.r, a + 2) - at<D>(ctx.r, a + 1);
       if (l1.squaredNorm() <= 0 || l2.squaredNorm() <= 0) continue;  // as add(): no force, no energy
-      const double alpha = signed_angle(l1, l2);
-      e += 0.5 * k_ * alpha * alpha;
+      double alpha;
+      if constexpr (D == 2)
+        alpha = signed_angle(l1, l2);
+      else
+        alpha = unsigned_angle(l1, l2);
+      e += 0.5 * k * alpha * alpha;
     }
   return e;
+}
+}  // namespace
+
+void AngularSpring::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  with_dim(ctx.r.cols(), [&](auto D) { add_bends<D.value>(ctx, first, last, k_, l_min2_, F); });
+}
+
+std::optional<double> AngularSpring::energy(const ForceContext& ctx, int first, int last) const {
+  return with_dim(ctx.r.cols(), [&](auto D) { return bend_energy<D.value>(ctx, first, last, k_); });
 }
 
 namespace {

@@ -2,32 +2,44 @@
 
 namespace myxo {
 
-void BendingLimiter::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+namespace {
+template <int D>
+void add_limits(const ForceContext& ctx, int first, int last, double k, double reach, Positions& F) {
   const int N = ctx.pop.N;
   for (int c = first; c < last; ++c) {
     for (int i = 0; i + 2 < N; ++i) {
       const int a = c * N + i;
-      const Eigen::Vector2d d = ctx.r.row(a) - ctx.r.row(a + 2);
+      const VecD<D> d = at<D>(ctx.r, a) - at<D>(ctx.r, a + 2);
       const double len = d.norm();
-      if (len >= reach_ || len <= 0) continue;
-      const Eigen::Vector2d f = (-k_ * (len - reach_) / len) * d;  // pushes r_i away from r_{i+2}
-      F.row(a) += f;
-      F.row(a + 2) -= f;
+      if (len >= reach || len <= 0) continue;
+      const VecD<D> f = (-k * (len - reach) / len) * d;  // pushes r_i away from r_{i+2}
+      at<D>(F, a) += f;
+      at<D>(F, a + 2) -= f;
     }
   }
 }
 
-std::optional<double> BendingLimiter::energy(const ForceContext& ctx, int first, int last) const {
+template <int D>
+double limit_energy(const ForceContext& ctx, int first, int last, double k, double reach) {
   const int N = ctx.pop.N;
   double e = 0;
   for (int c = first; c < last; ++c)
     for (int i = 0; i + 2 < N; ++i) {
       const int a = c * N + i;
-      const double len = (ctx.r.row(a) - ctx.r.row(a + 2)).norm();
-      if (len >= reach_ || len <= 0) continue;  // as add()
-      e += 0.5 * k_ * (reach_ - len) * (reach_ - len);
+      const double len = (at<D>(ctx.r, a) - at<D>(ctx.r, a + 2)).norm();
+      if (len >= reach || len <= 0) continue;  // as add()
+      e += 0.5 * k * (reach - len) * (reach - len);
     }
   return e;
+}
+}  // namespace
+
+void BendingLimiter::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  with_dim(ctx.r.cols(), [&](auto D) { add_limits<D.value>(ctx, first, last, k_, reach_, F); });
+}
+
+std::optional<double> BendingLimiter::energy(const ForceContext& ctx, int first, int last) const {
+  return with_dim(ctx.r.cols(), [&](auto D) { return limit_energy<D.value>(ctx, first, last, k_, reach_); });
 }
 
 double limiter_reach(double W, double l0) { return l0 < W * (1 - 1e-9) ? l0 : W; }

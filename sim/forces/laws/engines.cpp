@@ -5,14 +5,18 @@ namespace myxo {
 void DistributedEngine::add(const ForceContext& ctx, int first, int last, Positions& F) const {
   const int N = ctx.pop.N;
   const double f = F_ / N;
-  for (int p = first * N; p < last * N; ++p) F.row(p) += f * ctx.axes.t.row(p);
+  with_dim(F.cols(), [&](auto D) {
+    for (int p = first * N; p < last * N; ++p) at<D.value>(F, p) += f * at<D.value>(ctx.axes.t, p);
+  });
 }
 
 void RearEngine::add(const ForceContext& ctx, int first, int last, Positions& F) const {
-  for (int c = first; c < last; ++c) {
-    const int p = ctx.pop.row(c, ctx.pop.trail(c));
-    F.row(p) += F_ * ctx.axes.t.row(p);
-  }
+  with_dim(F.cols(), [&](auto D) {
+    for (int c = first; c < last; ++c) {
+      const int p = ctx.pop.row(c, ctx.pop.trail(c));
+      at<D.value>(F, p) += F_ * at<D.value>(ctx.axes.t, p);
+    }
+  });
 }
 
 namespace {

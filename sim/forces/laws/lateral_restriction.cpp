@@ -1,12 +1,37 @@
 #include "myxo/laws/lateral_restriction.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "myxo/segment.hpp"
 
 namespace myxo {
 
-bool LateralRestriction::update(Population& pop, const Positions& F, const BodyAxes& axes) const {
+namespace {
+// The bend alpha_i (2D: |signed angle|; 3D: the unsigned angle, D27) and the normal force on a
+// particle (2D: |n.F|; 3D: |F - (t.F) t|).
+template <int D>
+double bend(const Positions& r, int a) {
+  const VecD<D> l1 = at<D>(r, a + 1) - at<D>(r, a), l2 = at<D>(r, a + 2) - at<D>(r, a + 1);
+  if constexpr (D == 2)
+    return std::abs(signed_angle(l1, l2));
+  else
+    return unsigned_angle(l1, l2);
+}
+
+template <int D>
+double normal_force(const BodyAxes& axes, const Positions& F, int p) {
+  if constexpr (D == 2) {
+    return std::abs(at<D>(axes.n, p).dot(at<D>(F, p)));
+  } else {
+    const auto t = at<D>(axes.t, p);
+    const auto f = at<D>(F, p);
+    return (f - t.dot(f) * t).norm();
+  }
+}
+
+template <int D>
+bool update_flags(Population& pop, const Positions& F, const BodyAxes& axes, const RestrictionParams& par) {
   const int N = pop.N;
   if (pop.restricted.size() != static_cast<size_t>(pop.particles())) pop.restricted.assign(pop.particles(), 0);
   bool changed = false;
@@ -14,22 +39,23 @@ bool LateralRestriction::update(Population& pop, const Positions& F, const BodyA
   for (int c = 0; c < pop.cells(); ++c) {
     // Particles released by a bend past alpha_c: all three of each such angular spring.
     std::fill(bent.begin(), bent.end(), 0);
-    for (int i = 0; i + 2 < N; ++i) {
-      const Eigen::Vector2d l1 = pop.r.row(c * N + i + 1) - pop.r.row(c * N + i);
-      const Eigen::Vector2d l2 = pop.r.row(c * N + i + 2) - pop.r.row(c * N + i + 1);
-      const double alpha = std::abs(signed_angle(l1, l2));
-      if (alpha > p_.alpha_c) bent[i] = bent[i + 1] = bent[i + 2] = 1;
-    }
+    for (int i = 0; i + 2 < N; ++i)
+      if (bend<D>(pop.r, c * N + i) > par.alpha_c) bent[i] = bent[i + 1] = bent[i + 2] = 1;
     for (int i = 0; i < N; ++i) {
       const int p = c * N + i;
       const int from_lead = pop.ke[c] > 0 ? i : N - 1 - i;  // 0 at the leading pole
-      const double fn = std::abs(axes.n.row(p).dot(F.row(p)));
-      const uint8_t r = from_lead >= p_.free_tip && !bent[i] && !(fn > p_.F_c);
+      const double fn = normal_force<D>(axes, F, p);
+      const uint8_t r = from_lead >= par.free_tip && !bent[i] && !(fn > par.F_c);
       changed |= pop.restricted[p] != r;
       pop.restricted[p] = r;
     }
   }
   return changed;
+}
+}  // namespace
+
+bool LateralRestriction::update(Population& pop, const Positions& F, const BodyAxes& axes) const {
+  return with_dim(pop.r.cols(), [&](auto D) { return update_flags<D.value>(pop, F, axes, p_); });
 }
 
 namespace {

@@ -9,56 +9,69 @@ namespace {
 // with the full k^l l0 along the way its neighbouring springs point, else the cell's axis, else
 // +x: once apart, l_i/|l_i| takes over along the same line. In a second pass, only when there is one:
 // the loop over the springs that have a length stays as it was.
+template <int D>
 [[gnu::noinline, gnu::cold]] void push_zero_length(const Positions& r, int first, int N, int i, double k_l0,
                                                    Positions& F) {
-  Eigen::Vector2d u = Eigen::Vector2d::Zero();
-  if (i > 0) u += r.row(first + i) - r.row(first + i - 1);
-  if (i + 2 < N) u += r.row(first + i + 2) - r.row(first + i + 1);
+  using V = VecD<D>;
+  V u = V::Zero();
+  if (i > 0) u += at<D>(r, first + i) - at<D>(r, first + i - 1);
+  if (i + 2 < N) u += at<D>(r, first + i + 2) - at<D>(r, first + i + 1);
   double n = u.norm();
   if (!(n > 0)) {
-    u = r.row(first + N - 1) - r.row(first);
+    u = at<D>(r, first + N - 1) - at<D>(r, first);
     n = u.norm();
   }
-  const Eigen::Vector2d dir = n > 0 ? Eigen::Vector2d(u / n) : Eigen::Vector2d(1, 0);
-  F.row(first + i) -= k_l0 * dir;
-  F.row(first + i + 1) += k_l0 * dir;
+  const V dir = n > 0 ? V(u / n) : V(V::UnitX());
+  at<D>(F, first + i) -= k_l0 * dir;
+  at<D>(F, first + i + 1) += k_l0 * dir;
 }
-}  // namespace
 
-void LinearSpring::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+template <int D>
+void add_springs(const ForceContext& ctx, int first, int last, double k, double l0, Positions& F) {
+  using V = VecD<D>;
   const int N = ctx.pop.N;
   bool zero = false;
   for (int c = first; c < last; ++c) {
     for (int i = 0; i + 1 < N; ++i) {
       const int a = c * N + i;
-      const Eigen::Vector2d l = ctx.r.row(a + 1) - ctx.r.row(a);
+      const V l = at<D>(ctx.r, a + 1) - at<D>(ctx.r, a);
       const double len = l.norm();
       if (__builtin_expect(len <= 0, 0)) {  // coincident particles: no direction of their own (thesis silent)
         zero = true;
         continue;
       }
-      const Eigen::Vector2d f = (k_ * (len - l0_) / len) * l;  // on particle i, towards i+1 when stretched
-      F.row(a) += f;
-      F.row(a + 1) -= f;
+      const V f = (k * (len - l0) / len) * l;  // on particle i, towards i+1 when stretched
+      at<D>(F, a) += f;
+      at<D>(F, a + 1) -= f;
     }
   }
   if (!zero) return;
   for (int c = first; c < last; ++c)
     for (int i = 0; i + 1 < N; ++i)
-      if (!((ctx.r.row(c * N + i + 1) - ctx.r.row(c * N + i)).norm() > 0))
-        push_zero_length(ctx.r, c * N, N, i, k_ * l0_, F);
+      if (!((at<D>(ctx.r, c * N + i + 1) - at<D>(ctx.r, c * N + i)).norm() > 0))
+        push_zero_length<D>(ctx.r, c * N, N, i, k * l0, F);
 }
 
-std::optional<double> LinearSpring::energy(const ForceContext& ctx, int first, int last) const {
+template <int D>
+double spring_energy(const ForceContext& ctx, int first, int last, double k, double l0) {
   const int N = ctx.pop.N;
   double e = 0;
   for (int c = first; c < last; ++c)
     for (int i = 0; i + 1 < N; ++i) {
       const int a = c * N + i;
-      const double stretch = (ctx.r.row(a + 1) - ctx.r.row(a)).norm() - l0_;
-      e += 0.5 * k_ * stretch * stretch;
+      const double stretch = (at<D>(ctx.r, a + 1) - at<D>(ctx.r, a)).norm() - l0;
+      e += 0.5 * k * stretch * stretch;
     }
   return e;
+}
+}  // namespace
+
+void LinearSpring::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  with_dim(ctx.r.cols(), [&](auto D) { add_springs<D.value>(ctx, first, last, k_, l0_, F); });
+}
+
+std::optional<double> LinearSpring::energy(const ForceContext& ctx, int first, int last) const {
+  return with_dim(ctx.r.cols(), [&](auto D) { return spring_energy<D.value>(ctx, first, last, k_, l0_); });
 }
 
 namespace {

@@ -17,25 +17,27 @@ int same_cell_gap(double W, double l0) {
 // evaluated once from each side. The pair is always solved in a canonical
 // order (lower segment id first) so both sides see bit-identical geometry and
 // the forces are exactly opposite.
-template <class Fn>
+template <int D, class Fn>
 void SegmentContact::for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const {
+  using V = VecD<D>;
   const int N = ctx.pop.N, spc = N - 1;
   const double W2 = W_ * W_;
   for (int i = 0; i < spc; ++i) {
     const int s = c * spc + i;
     const int ps = c * N + i;
-    ctx.grid->for_each_candidate(s, [&](int q) {
+    ctx.grid->template for_each_candidate<D>(s, [&](int q) {
       const int cq = q / spc, j = q % spc;
       if (q == s || (cq == c && std::abs(i - j) < gap_)) return;  // neighbours along one cell
       const int pq = cq * N + j;
       const bool s_first = s < q;
       const int p1 = s_first ? ps : pq, p2 = s_first ? pq : ps;
-      const Eigen::Vector2d a1 = ctx.r.row(p1), b1 = ctx.r.row(p1 + 1);
-      const Eigen::Vector2d shift = periodic_shift(a1, ctx.r.row(p2).transpose(), box_);
-      const Eigen::Vector2d a2 = ctx.r.row(p2).transpose() + shift, b2 = ctx.r.row(p2 + 1).transpose() + shift;
-      const ClosestPoints cp = closest_points(a1, b1, a2, b2);
+      const V a1 = at<D>(ctx.r, p1), b1 = at<D>(ctx.r, p1 + 1);
+      const V shift = periodic_shift<D>(a1, at<D>(ctx.r, p2), box_);
+      const V a2 = at<D>(ctx.r, p2) + shift, b2 = at<D>(ctx.r, p2 + 1) + shift;
+      const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
       if (cp.dist2 >= W2) return;
-      if (chapter3_ && !chapter3_keeps(ctx, p1, (s_first ? i : j), p2, (s_first ? j : i), shift, cp.s, cp.t)) return;
+      if (chapter3_ && !chapter3_keeps<D>(ctx, p1, (s_first ? i : j), p2, (s_first ? j : i), shift, cp.s, cp.t))
+        return;
       fn(s, ps, s_first, cp, a1, b1, a2, b2);
     });
   }
@@ -43,8 +45,9 @@ void SegmentContact::for_each_contact(const ForceContext& ctx, int c, Fn&& fn) c
 
 namespace {
 // Whether point x lies within W of an interior point (0 < u < 1) of segment [a, b].
-bool touches_interior(const Eigen::Vector2d& x, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double W) {
-  const Eigen::Vector2d ab = b - a;
+template <int D>
+bool touches_interior(const VecD<D>& x, const VecD<D>& a, const VecD<D>& b, double W) {
+  const VecD<D> ab = b - a;
   const double l2 = ab.squaredNorm();
   if (l2 <= 0) return false;
   const double u = (x - a).dot(ab) / l2;
@@ -57,8 +60,10 @@ bool touches_interior(const Eigen::Vector2d& x, const Eigen::Vector2d& a, const 
 // particle row p1, index i1 in its cell) and segment 2 (p2, i2; shifted by `shift` to the
 // minimum image), closest at parameters s and t. Symmetric in the two segments, so both cells
 // of a pair reach the same verdict.
-bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2,
-                                    const Eigen::Vector2d& shift, double s, double t) const {
+template <int D>
+bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2, const VecD<D>& shift,
+                                    double s, double t) const {
+  using V = VecD<D>;
   const int N = ctx.pop.N, spc = N - 1;
   const bool same_cell = p1 / N == p2 / N;
   // Fig 3.3A: a contact at the P = 0 end of a segment other than the first is the same contact
@@ -70,75 +75,84 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
   // point of a segment adjacent to the other segment (that lateral contact separates the cells).
   const bool end1 = s == 0 || s == 1, end2 = t == 0 || t == 1;
   if (!(end1 && end2)) return true;
-  const Eigen::Vector2d x1 = ctx.r.row(s == 0 ? p1 : p1 + 1);
-  const Eigen::Vector2d x2 = ctx.r.row(t == 0 ? p2 : p2 + 1).transpose() + shift;
+  const V x1 = at<D>(ctx.r, s == 0 ? p1 : p1 + 1);
+  const V x2 = at<D>(ctx.r, t == 0 ? p2 : p2 + 1) + shift;
   for (int d : {-1, 1}) {
     const int j2 = i2 + d;  // neighbours of segment 2, in its cell
     if (j2 >= 0 && j2 < spc && !(same_cell && std::abs(j2 - i1) < gap_)) {
       const int q = p2 + d;
-      if (touches_interior(x1, ctx.r.row(q).transpose() + shift, ctx.r.row(q + 1).transpose() + shift, W_))
-        return false;
+      if (touches_interior<D>(x1, at<D>(ctx.r, q) + shift, at<D>(ctx.r, q + 1) + shift, W_)) return false;
     }
     const int j1 = i1 + d;  // neighbours of segment 1
     if (j1 >= 0 && j1 < spc && !(same_cell && std::abs(j1 - i2) < gap_)) {
       const int q = p1 + d;
-      if (touches_interior(x2, ctx.r.row(q), ctx.r.row(q + 1), W_)) return false;
+      if (touches_interior<D>(x2, at<D>(ctx.r, q), at<D>(ctx.r, q + 1), W_)) return false;
     }
   }
   return true;
 }
 
-template <bool kInterval>
+template <int D, bool kInterval>
 void SegmentContact::add_forces(const ForceContext& ctx, int first, int last, Positions& F) const {
+  using V = VecD<D>;
   for (int c = first; c < last; ++c) {
-    for_each_contact(ctx, c, [&](int, int ps, bool s_first, const ClosestPoints& cp, const Eigen::Vector2d& a1,
-                                 const Eigen::Vector2d& b1, [[maybe_unused]] const Eigen::Vector2d& a2,
-                                 [[maybe_unused]] const Eigen::Vector2d& b2) {
+    for_each_contact<D>(ctx, c, [&](int, int ps, bool s_first, const ClosestPointsD<D>& cp, const V& a1, const V& b1,
+                                    [[maybe_unused]] const V& a2, [[maybe_unused]] const V& b2) {
       const double d = std::sqrt(cp.dist2);  // the force's magnitude is k^c (W - d) in both rules
       double s = cp.s, t = cp.t, dl = d;
-      Eigen::Vector2d line = cp.d;  // the line the force acts along, from segment 2 to segment 1
+      V line = cp.d;  // the line the force acts along, from segment 2 to segment 1
       if constexpr (kInterval) {
-        const ContactPoints at = interval_contact(a1, b1, a2, b2, cp);
-        s = at.s;
-        t = at.t;
-        line = at.d;
-        dl = at.d.norm();
+        const ContactPointsD<D> ip = interval_contact<D>(a1, b1, a2, b2, cp);
+        s = ip.s;
+        t = ip.t;
+        line = ip.d;
+        dl = ip.d.norm();
       }
-      Eigen::Vector2d dir;
+      V dir;
       if (dl > 1e-6 * W_) {
         dir = line / dl;
       } else {  // coincident: push along the normal of the first segment
-        const Eigen::Vector2d u = b1 - a1;
+        const V u = b1 - a1;
         const double lu = u.norm();
-        dir = lu > 0 ? Eigen::Vector2d(-u.y() / lu, u.x() / lu) : Eigen::Vector2d(1, 0);
+        if constexpr (D == 2) {
+          dir = lu > 0 ? Eigen::Vector2d(-u.y() / lu, u.x() / lu) : Eigen::Vector2d(1, 0);
+        } else {  // 3D: the horizontal normal z x u of the first segment, else x (D27)
+          const Eigen::Vector3d n(-u.y(), u.x(), 0.0);
+          const double ln = n.norm();
+          dir = ln > 1e-12 * lu && lu > 0 ? Eigen::Vector3d(n / ln) : Eigen::Vector3d(1, 0, 0);
+        }
       }
-      const Eigen::Vector2d f = (k_ * (W_ - d)) * dir;  // on segment 1, away from segment 2
+      const V f = (k_ * (W_ - d)) * dir;  // on segment 1, away from segment 2
       if (s_first) {
-        F.row(ps) += (1 - s) * f;
-        F.row(ps + 1) += s * f;
+        at<D>(F, ps) += (1 - s) * f;
+        at<D>(F, ps + 1) += s * f;
       } else {
-        F.row(ps) -= (1 - t) * f;
-        F.row(ps + 1) -= t * f;
+        at<D>(F, ps) -= (1 - t) * f;
+        at<D>(F, ps + 1) -= t * f;
       }
     });
   }
 }
 
 void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
-  if (interval_)
-    add_forces<true>(ctx, first, last, F);
-  else
-    add_forces<false>(ctx, first, last, F);
+  with_dim(ctx.r.cols(), [&](auto D) {
+    if (interval_)
+      add_forces<D.value, true>(ctx, first, last, F);
+    else
+      add_forces<D.value, false>(ctx, first, last, F);
+  });
 }
 
 bool SegmentContact::segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const {
-  for (int c = first; c < last; ++c) {
-    for_each_contact(ctx, c, [&](int s, int, bool, const ClosestPoints& cp, const Eigen::Vector2d&,
-                                 const Eigen::Vector2d&, const Eigen::Vector2d&, const Eigen::Vector2d&) {
-      const double overlap = W_ - std::sqrt(cp.dist2);
-      out[s] += 0.25 * k_ * overlap * overlap;  // half of (1/2) k^c (W - d)^2
-    });
-  }
+  with_dim(ctx.r.cols(), [&](auto D) {
+    for (int c = first; c < last; ++c) {
+      for_each_contact<D.value>(ctx, c, [&](int s, int, bool, const auto& cp, const auto&, const auto&, const auto&,
+                                            const auto&) {
+        const double overlap = W_ - std::sqrt(cp.dist2);
+        out[s] += 0.25 * k_ * overlap * overlap;  // half of (1/2) k^c (W - d)^2
+      });
+    }
+  });
   return true;
 }
 

@@ -2,6 +2,7 @@
 // Narrow phase geometry: closest points of two line segments
 // (Ericson, Real-Time Collision Detection, 5.1.9; thesis reference [33]).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -13,17 +14,26 @@ inline double signed_angle(const Eigen::Vector2d& l1, const Eigen::Vector2d& l2)
   return std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2));
 }
 
-struct ClosestPoints {
-  double s;             // parameter on segment 1 (P_1 in the thesis), in [0,1]
-  double t;             // parameter on segment 2 (P_2), in [0,1]
-  Eigen::Vector2d d;    // Q1(s) - Q2(t)
-  double dist2;         // |d|^2
-};
+// The unsigned angle between l1 and l2 in [0, pi] (3D: the bend alpha_i of thesis 6.2, D27).
+inline double unsigned_angle(const Eigen::Vector3d& l1, const Eigen::Vector3d& l2) {
+  return std::atan2(l1.cross(l2).norm(), l1.dot(l2));
+}
 
-// Segment 1 is p1 + s (q1 - p1), segment 2 is p2 + t (q2 - p2).
-inline ClosestPoints closest_points(const Eigen::Vector2d& p1, const Eigen::Vector2d& q1,
-                                    const Eigen::Vector2d& p2, const Eigen::Vector2d& q2) {
-  const Eigen::Vector2d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+template <int D>
+struct ClosestPointsD {
+  double s;                        // parameter on segment 1 (P_1 in the thesis), in [0,1]
+  double t;                        // parameter on segment 2 (P_2), in [0,1]
+  Eigen::Matrix<double, D, 1> d;   // Q1(s) - Q2(t)
+  double dist2;                    // |d|^2
+};
+using ClosestPoints = ClosestPointsD<2>;
+
+// Segment 1 is p1 + s (q1 - p1), segment 2 is p2 + t (q2 - p2). D = 2 or 3.
+template <int D>
+inline ClosestPointsD<D> closest_points(const Eigen::Matrix<double, D, 1>& p1, const Eigen::Matrix<double, D, 1>& q1,
+                                        const Eigen::Matrix<double, D, 1>& p2, const Eigen::Matrix<double, D, 1>& q2) {
+  using V = Eigen::Matrix<double, D, 1>;
+  const V d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   constexpr double eps = 1e-30;
   double s = 0, t = 0;
@@ -48,7 +58,7 @@ inline ClosestPoints closest_points(const Eigen::Vector2d& p1, const Eigen::Vect
       }
     }
   }
-  ClosestPoints out;
+  ClosestPointsD<D> out;
   out.s = s;
   out.t = t;
   out.d = (p1 + s * d1) - (p2 + t * d2);
@@ -58,10 +68,12 @@ inline ClosestPoints closest_points(const Eigen::Vector2d& p1, const Eigen::Vect
 
 // Where the "interval" contact rule applies a contact (docs/MODEL.md D20): parameters s on
 // segment 1 and t on segment 2, and d = Q1(s) - Q2(t), the line the force acts along.
-struct ContactPoints {
+template <int D>
+struct ContactPointsD {
   double s, t;
-  Eigen::Vector2d d;
+  Eigen::Matrix<double, D, 1> d;
 };
+using ContactPoints = ContactPointsD<2>;
 
 // Segments whose lines are at least this far from parallel get the closest-point rule unchanged.
 constexpr double kParallelBlendAngle = 10.0 * 3.14159265358979323846 / 180.0;  // rad
@@ -77,11 +89,19 @@ constexpr double kSinParallelBlendAngle = 0.17364817766693034;                 /
 // kParallelBlendAngle on. Segments that do not overlap along the bisector get the ends that face
 // each other (the closest pair of parallel segments), so the rule is continuous there too.
 // Symmetric: swapping the segments swaps s and t and negates d.
-inline ContactPoints interval_contact(const Eigen::Vector2d& p1, const Eigen::Vector2d& q1, const Eigen::Vector2d& p2,
-                                      const Eigen::Vector2d& q2, const ClosestPoints& cp) {
-  const Eigen::Vector2d d1 = q1 - p1, d2 = q2 - p2;
+// In 3D, sin(theta) is |d1 x d2| / (|d1| |d2|).
+template <int D>
+inline ContactPointsD<D> interval_contact(const Eigen::Matrix<double, D, 1>& p1, const Eigen::Matrix<double, D, 1>& q1,
+                                          const Eigen::Matrix<double, D, 1>& p2, const Eigen::Matrix<double, D, 1>& q2,
+                                          const ClosestPointsD<D>& cp) {
+  using V = Eigen::Matrix<double, D, 1>;
+  const V d1 = q1 - p1, d2 = q2 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), b = d1.dot(d2);
-  const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+  double cross;
+  if constexpr (D == 2)
+    cross = d1.x() * d2.y() - d1.y() * d2.x();
+  else
+    cross = d1.cross(d2).norm();
   const double len = std::sqrt(a * e);
   constexpr double sin_blend = kSinParallelBlendAngle;
   // Far from parallel (or a degenerate segment): the closest points, bit for bit.
@@ -90,13 +110,13 @@ inline ContactPoints interval_contact(const Eigen::Vector2d& p1, const Eigen::Ve
   const double w = x * x * (3 - 2 * x);
   // Bisector of the two directions (segment 2 turned to point the same way), unnormalised.
   const double la = std::sqrt(a), le = std::sqrt(e);
-  const Eigen::Vector2d axis = d1 / la + (b >= 0 ? 1.0 : -1.0) * d2 / le;
+  const V axis = d1 / la + (b >= 0 ? 1.0 : -1.0) * d2 / le;
   const double xa1 = axis.dot(p1), xb1 = axis.dot(q1), xa2 = axis.dot(p2), xb2 = axis.dot(q2);
   // Middle of the overlap [max of the starts, min of the ends]; in the gap if they do not overlap.
   const double mid = 0.5 * (std::max(xa1, std::min(xa2, xb2)) + std::min(xb1, std::max(xa2, xb2)));
   const double s_mid = std::clamp((mid - xa1) / (xb1 - xa1), 0.0, 1.0);
   const double t_mid = std::clamp((mid - xa2) / (xb2 - xa2), 0.0, 1.0);
-  ContactPoints out;
+  ContactPointsD<D> out;
   out.s = s_mid + w * (cp.s - s_mid);
   out.t = t_mid + w * (cp.t - t_mid);
   out.d = (p1 + out.s * d1) - (p2 + out.t * d2);
@@ -104,11 +124,32 @@ inline ContactPoints interval_contact(const Eigen::Vector2d& p1, const Eigen::Ve
 }
 
 // Minimum-image shift to add to a point near b so that it is nearest to a,
-// in a periodic square box of side `box` (box <= 0: open plane, no shift).
+// in a periodic square box of side `box` (box <= 0: open plane, no shift). x and y only: in 3D
+// the z component is 0 (the substrate is periodic, the height above it is not).
+template <int D>
+inline Eigen::Matrix<double, D, 1> periodic_shift(const Eigen::Matrix<double, D, 1>& a,
+                                                  const Eigen::Matrix<double, D, 1>& b, double box) {
+  using V = Eigen::Matrix<double, D, 1>;
+  if (box <= 0) return V::Zero();
+  const V delta = a - b;
+  V out = V::Zero();
+  out.x() = std::nearbyint(delta.x() / box) * box;
+  out.y() = std::nearbyint(delta.y() / box) * box;
+  return out;
+}
+
+// 2D overloads for callers holding rows or expressions (the templates above deduce nothing from
+// them): the D = 2 templates.
+inline ClosestPoints closest_points(const Eigen::Vector2d& p1, const Eigen::Vector2d& q1, const Eigen::Vector2d& p2,
+                                    const Eigen::Vector2d& q2) {
+  return closest_points<2>(p1, q1, p2, q2);
+}
+inline ContactPoints interval_contact(const Eigen::Vector2d& p1, const Eigen::Vector2d& q1, const Eigen::Vector2d& p2,
+                                      const Eigen::Vector2d& q2, const ClosestPoints& cp) {
+  return interval_contact<2>(p1, q1, p2, q2, cp);
+}
 inline Eigen::Vector2d periodic_shift(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double box) {
-  if (box <= 0) return Eigen::Vector2d::Zero();
-  const Eigen::Vector2d delta = a - b;
-  return Eigen::Vector2d(std::nearbyint(delta.x() / box) * box, std::nearbyint(delta.y() / box) * box);
+  return periodic_shift<2>(a, b, box);
 }
 
 }  // namespace myxo

@@ -11,7 +11,8 @@ namespace myxo {
 
 class NeighbourGrid {
  public:
-  // box > 0: periodic square of that side; box <= 0: open plane.
+  // box > 0: periodic square of that side; box <= 0: open plane. r has 2 or 3 columns; the bins
+  // are in x, y (in 3D: the substrate plane).
   void build(const Population& pop, const Positions& r, double reach, double box);
 
   // Calls fn(q) for every segment q in the 3x3 bins around segment s (s included).
@@ -22,17 +23,25 @@ class NeighbourGrid {
 
   // Like for_each_near, but only for segments whose midpoint lies within the
   // reach (longest segment + reach, minimum image): the cheap pre-filter of the
-  // narrow phase, reading only the grid's own contiguous arrays.
-  template <class Fn>
+  // narrow phase, reading only the grid's own contiguous arrays. D = 3: the distance includes
+  // dz (the bins are in x, y only; z is never periodic). D must be the dimension built with.
+  template <int D = 2, class Fn>
   void for_each_candidate(int s, Fn&& fn) const {
     const double x = mx_[s], y = my_[s], r2 = reach_ * reach_;
+    [[maybe_unused]] double z = 0;
+    if constexpr (D == 3) z = mz_[s];
     for_each_slot(s, [&](int k) {
       double dx = mx_sorted_[k] - x, dy = my_sorted_[k] - y;
       if (periodic_) {
         if (dx > half_box_) dx -= box_; else if (dx < -half_box_) dx += box_;
         if (dy > half_box_) dy -= box_; else if (dy < -half_box_) dy += box_;
       }
-      if (dx * dx + dy * dy < r2) fn(sorted_[k]);
+      if constexpr (D == 2) {
+        if (dx * dx + dy * dy < r2) fn(sorted_[k]);
+      } else {
+        const double dz = mz_sorted_[k] - z;
+        if (dx * dx + dy * dy + dz * dz < r2) fn(sorted_[k]);
+      }
     });
   }
 
@@ -76,6 +85,7 @@ class NeighbourGrid {
   double h_ = 0, reach_ = 0, box_ = 0, half_box_ = 0;
   std::vector<int> bin_x_, bin_y_, start_, sorted_, bin_of_;
   std::vector<double> mx_, my_, mx_sorted_, my_sorted_;  // midpoints (wrapped when periodic)
+  std::vector<double> mz_, mz_sorted_;                    // 3D only: midpoint heights
 };
 
 }  // namespace myxo

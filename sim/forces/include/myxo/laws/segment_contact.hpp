@@ -7,7 +7,7 @@
 namespace myxo {
 
 // Segment-segment collisions between non-adjacent segments (thesis 2.2): k^c (W - d) along the
-// closest points' line, split (1-P), P over the segment ends. Energy: each contact's
+// closest points' line (2D or 3D closest points, thesis 6.2), split (1-P), P over the segment ends. Energy: each contact's
 // (1/2) k^c (W - d)^2, half to each segment (thesis 5.2), with the thesis's contact rule (the
 // interval rule is not conservative within 10 degrees of parallel, D20). Keys: cell.k_contact,
 // contacts.enabled, contacts.parallel; model.rules (core) picks the Chapter 3 rules. Needed when
@@ -33,13 +33,15 @@ class SegmentContact final : public ForceTerm {
  private:
   // Calls fn(own segment id, own segment start row, whether it is segment 1 of the canonical
   // pair, closest points, a1, b1, a2, b2) for every contact of cell c's segments.
-  template <class Fn>
+  // D: the dimension (2 or 3), a template so that each has its own loop.
+  template <int D, class Fn>
   void for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const;
   // The force loop, compiled once per rule so that the default path carries no test of the rule.
-  template <bool kInterval>
+  template <int D, bool kInterval>
   void add_forces(const ForceContext& ctx, int first, int last, Positions& F) const;
-  bool chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2, const Eigen::Vector2d& shift,
-                      double s, double t) const;
+  template <int D>
+  bool chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2, const VecD<D>& shift, double s,
+                      double t) const;
   double k_, W_, box_;
   bool chapter3_, interval_;
   int gap_;
