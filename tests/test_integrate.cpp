@@ -37,21 +37,14 @@ struct LinearStiff final : OdeSystem {
   void rhs(double, const Positions& y, Positions& f) override {
     ++calls;
     f.resize(y.rows(), 2);
-    for (int r = 0; r < rows; ++r) {
-      const Eigen::Vector2d fr = A[r] * Eigen::Vector2d(y(r, 0), y(r, 1));
-      f(r, 0) = fr[0];
-      f(r, 1) = fr[1];
-    }
+    for (int r = 0; r < rows; ++r) f.row(r) = A[r] * Eigen::Vector2d(y(r, 0), y(r, 1));
   }
   int block_rows() const override { return 1; }
   Positions exact(const Positions& y0, double t) const {
     Positions y(rows, 2);
-    for (int r = 0; r < rows; ++r) {
-      const Eigen::Vector2d yr = V[r] * Eigen::Vector2d(std::exp(-t), std::exp(-1e4 * t)).asDiagonal() *
-                                 V[r].inverse() * Eigen::Vector2d(y0(r, 0), y0(r, 1));
-      y(r, 0) = yr[0];
-      y(r, 1) = yr[1];
-    }
+    for (int r = 0; r < rows; ++r)
+      y.row(r) = V[r] * Eigen::Vector2d(std::exp(-t), std::exp(-1e4 * t)).asDiagonal() * V[r].inverse() *
+                 Eigen::Vector2d(y0(r, 0), y0(r, 1));
     return y;
   }
 };
