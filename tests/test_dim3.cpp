@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "myxo/analysis.hpp"
 #include "myxo/anisotropic_drag.hpp"
 #include "myxo/forces.hpp"
 #include "myxo/h5md.hpp"
@@ -226,4 +227,29 @@ TEST_CASE("a 3D population runs 1 s with dopri5 and rosenbrock, and its frames r
     CHECK(back.r == sim.population().r);
   }
   std::filesystem::remove(path);
+}
+
+TEST_CASE("analysis of a 3D frame measures the substrate plane (x, y): as the 2D frame's") {
+  ModelParams m;
+  m.domain.periodic = true;
+  m.domain.side = 12 * um;
+  Rng rng(4);
+  const Population p2 = init::random(m.cell, 12, m.domain.side, false, rng);
+  Simulation s2(m, p2, 2, 1), s3(m, lift(p2, 0.25 * um), 2, 1);
+  const Frame a2 = s2.frame(true, false), a3 = s3.frame(true, false);
+  s2.advance_to(30.0);
+  s3.advance_to(30.0);
+  Frame b2 = s2.frame(true, false), b3 = s3.frame(true, false);
+  // The 3D frame with exactly the 2D run's x, y (the runs agree to rounding) and z raised.
+  for (int p = 0; p < b2.particles(); ++p) {
+    b3.position[3 * p] = b2.position[2 * p];
+    b3.position[3 * p + 1] = b2.position[2 * p + 1];
+    b3.position[3 * p + 2] += 0.1 * um;
+  }
+  CHECK(analysis::alignment(b3) == analysis::alignment(b2));
+  CHECK(analysis::mean_speed_from_displacement(a3, b3) == analysis::mean_speed_from_displacement(a2, b2));
+  CHECK(analysis::mean_speed(b3) == doctest::Approx(analysis::mean_speed(b2)).epsilon(1e-9));
+  const analysis::Clusters c2 = analysis::find_clusters(b2), c3 = analysis::find_clusters(b3);
+  CHECK(c3.label == c2.label);
+  CHECK(c3.max_size == c2.max_size);
 }

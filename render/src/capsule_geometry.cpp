@@ -68,7 +68,7 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
   const int N = p.N;
   const float R = p.radius, scale = cam.proj_y * p.viewport[3] * 0.5f;
   const Eigen::Vector3f L = light_direction();
-  const float ox = -L.x() / L.z() * R, oy = -L.y() / L.z() * R;  // shadow of the axis (height R)
+  const float ox = -L.x() / L.z() * R, oy = -L.y() / L.z() * R;  // shadow of the axis (height R; 3D: its z)
   points.resize(instances.size() * 2 * static_cast<size_t>(N) * 4);
   out.clear();
   out.reserve(instances.size());
@@ -81,9 +81,14 @@ void project_cells(const std::vector<float>& pos, const std::vector<Instance>& i
     bool behind = false;
     for (int k = 0; k < (p.shadows ? 2 * N : N); ++k) {
       const int i = k % N;
-      const float* w = &pos[(static_cast<size_t>(in.cell) * N + i) * 2];
-      Eigen::Vector4f q(w[0] + in.shift[0], w[1] + in.shift[1], R, 1.0f);
-      if (k >= N) q = Eigen::Vector4f(q.x() + ox, q.y() + oy, 0.0f, 1.0f);
+      const size_t row = static_cast<size_t>(in.cell) * N + i;
+      const float* w = &pos[row * 2];
+      const float h = p.heights ? (*p.heights)[row] : R;  // the axis height: W/2 in 2D, z in 3D
+      Eigen::Vector4f q(w[0] + in.shift[0], w[1] + in.shift[1], h, 1.0f);
+      if (k >= N) {
+        const float sx = p.heights ? -L.x() / L.z() * h : ox, sy = p.heights ? -L.y() / L.z() * h : oy;
+        q = Eigen::Vector4f(q.x() + sx, q.y() + sy, 0.0f, 1.0f);
+      }
       Eigen::Vector4f c = VP * q;
       if (c.w() <= 1e-6f) { behind = true; break; }
       const float sx = p.viewport[0] + (c.x() / c.w() + 1) * 0.5f * p.viewport[2];

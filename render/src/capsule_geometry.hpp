@@ -24,6 +24,7 @@ struct CapsuleParams {
   float shadow_alpha = 0.28f;
   float clip[4] = {0, 0, 0, 0};      // world clip rect (empty = none)
   int clip_mode = 0;                 // 0 none, 1 plane z (top/perspective), 2 x only (front)
+  const std::vector<float>* heights = nullptr;  // 3D frames: axis height per particle (um); else W/2
 };
 
 // Light direction (world, towards the light) and the shadow offset it implies.

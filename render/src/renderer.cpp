@@ -182,6 +182,7 @@ struct Renderer::Impl {
     cp.radius = static_cast<float>(R);
     cp.shaded = opt.view != View::Top;
     cp.shadows = opt.view == View::Perspective;
+    if (!scene.heights.empty()) cp.heights = &scene.heights;
     if (f.periodic) {
       cp.clip[2] = static_cast<float>(scene.bounds.x1);
       cp.clip[3] = static_cast<float>(scene.bounds.y1);

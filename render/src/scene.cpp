@@ -16,9 +16,9 @@ constexpr double kUmPerMin = 1e-6 / 60.0;
 void fail(const std::string& m) { throw std::invalid_argument("render: " + m); }
 
 void validate(const Frame& f, Colouring c) {
-  if (f.dims != 2) fail("only dims=2 frames are supported, got dims=" + std::to_string(f.dims));
+  if (f.dims != 2 && f.dims != 3) fail("only dims=2 or 3 frames are supported, got dims=" + std::to_string(f.dims));
   if (f.N < 2) fail("cells need N >= 2 particles, got N=" + std::to_string(f.N));
-  const size_t per_cell = static_cast<size_t>(f.N) * 2;
+  const size_t per_cell = static_cast<size_t>(f.N) * f.dims;
   if (f.position.size() % per_cell) fail("position size is not a multiple of N*dims");
   const size_t cells = f.position.size() / per_cell;
   if (!f.direction.empty() && f.direction.size() != cells) fail("direction must have one entry per cell");
@@ -53,7 +53,7 @@ void colour(const Frame& f, const RenderOptions& opt, SceneData& s) {
       break;
     case Colouring::Speed: {
       auto speed = [&](size_t p) {
-        const double vx = f.velocity[2 * p], vy = f.velocity[2 * p + 1];
+        const double vx = f.velocity[f.dims * p], vy = f.velocity[f.dims * p + 1];  // speed in x, y
         return std::sqrt(vx * vx + vy * vy) / kUmPerMin;
       };
       for (int c = 0; c < cells; ++c)
@@ -87,8 +87,9 @@ void colour(const Frame& f, const RenderOptions& opt, SceneData& s) {
       break;
     case Colouring::Orientation:
       for (int c = 0; c < cells; ++c) {
-        const double* p = &f.position[static_cast<size_t>(c) * N * 2];
-        Rgb v = orientation_hue(std::atan2(p[2 * (N - 1) + 1] - p[1], p[2 * (N - 1)] - p[0]));
+        const int d = f.dims;
+        const double* p = &f.position[static_cast<size_t>(c) * N * d];
+        Rgb v = orientation_hue(std::atan2(p[d * (N - 1) + 1] - p[1], p[d * (N - 1)] - p[0]));
         for (int i = 0; i + 1 < N; ++i) put(s.colours, static_cast<size_t>(c) * (N - 1) + i, v);
       }
       break;
@@ -101,8 +102,20 @@ void build_scene(const Frame& f, const RenderOptions& opt, SceneData& s) {
   const int N = f.N, cells = f.cells();
   const double R = 0.5 * f.width / kUm;
   s.radius_um = R;
-  s.positions.resize(f.position.size());
-  for (size_t i = 0; i < f.position.size(); ++i) s.positions[i] = static_cast<float>(f.position[i] / kUm);
+  if (f.dims == 2) {
+    s.positions.resize(f.position.size());
+    for (size_t i = 0; i < f.position.size(); ++i) s.positions[i] = static_cast<float>(f.position[i] / kUm);
+    s.heights.clear();
+  } else {  // 3D: x, y as in 2D, the axis height z apart
+    const size_t n = static_cast<size_t>(f.particles());
+    s.positions.resize(2 * n);
+    s.heights.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      s.positions[2 * i] = static_cast<float>(f.position[3 * i] / kUm);
+      s.positions[2 * i + 1] = static_cast<float>(f.position[3 * i + 1] / kUm);
+      s.heights[i] = static_cast<float>(f.position[3 * i + 2] / kUm);
+    }
+  }
   colour(f, opt, s);
 
   std::vector<std::array<float, 4>> bb(static_cast<size_t>(cells));

@@ -12,7 +12,8 @@
 namespace myxo::render::detail {
 
 struct SceneData {
-  std::vector<float> positions;   // cells*N*2, um
+  std::vector<float> positions;   // cells*N*2 (x, y), um, for 2D and 3D frames
+  std::vector<float> heights;     // 3D frames: cells*N axis heights z, um; empty in 2D (axis at W/2)
   std::vector<uint8_t> colours;   // cells*(N-1)*4, RGBA8
   std::vector<Instance> instances;
   Bounds bounds;                  // periodic: the box; open: fitted/fixed extent

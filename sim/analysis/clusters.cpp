@@ -72,7 +72,7 @@ struct Prepared {
 };
 
 Prepared prepare(const Frame& f, const ClusterOptions& opt) {
-  if (f.dims != 2) throw std::invalid_argument("find_clusters: only 2D frames are supported");
+  if (f.dims != 2 && f.dims != 3) throw std::invalid_argument("find_clusters: frames must be 2D or 3D");
   Prepared p;
   p.M = f.cells();
   p.S = f.N > 1 ? f.N - 1 : 1;
@@ -87,14 +87,15 @@ Prepared prepare(const Frame& f, const ClusterOptions& opt) {
   p.seg.resize(static_cast<size_t>(p.M) * p.S * 4);
   for (int c = 0; c < p.M; ++c) {
     orientation(f, c, opt.orientation, p.o[2 * static_cast<size_t>(c)], p.o[2 * static_cast<size_t>(c) + 1]);
-    const double* r = f.position.data() + static_cast<size_t>(c) * f.N * 2;
+    const int d = f.dims;  // 3D: the segments' projections on the substrate plane (x, y)
+    const double* r = f.position.data() + static_cast<size_t>(c) * f.N * d;
     for (int s = 0; s < p.S; ++s) {
       double* q = p.seg.data() + (static_cast<size_t>(c) * p.S + s) * 4;
       const int i1 = f.N > 1 ? s + 1 : 0;
-      q[0] = r[2 * s];
-      q[1] = r[2 * s + 1];
-      q[2] = r[2 * i1];
-      q[3] = r[2 * i1 + 1];
+      q[0] = r[d * s];
+      q[1] = r[d * s + 1];
+      q[2] = r[d * i1];
+      q[3] = r[d * i1 + 1];
     }
   }
   return p;

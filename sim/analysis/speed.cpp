@@ -17,9 +17,10 @@ std::vector<double> cell_speeds_from_displacement(const Frame& a, const Frame& b
     const double* ra = a.position.data() + static_cast<size_t>(c) * N * d;
     const double* rb = b.position.data() + static_cast<size_t>(c) * N * d;
     // Whole-cell shift: the writer moves a cell by box multiples so that particle 0 is in [0, box).
-    double shift[3] = {0, 0, 0};
+    // 3D: the speed on the substrate plane (x, y), like every measure of a 3D frame.
+    double shift[2] = {0, 0};
     if (a.periodic) {
-      for (int k = 0; k < d; ++k) {
+      for (int k = 0; k < 2; ++k) {
         const double L = a.box[k];
         if (L > 0) shift[k] = L * std::round((rb[k] - ra[k]) / L);
       }
@@ -27,7 +28,7 @@ std::vector<double> cell_speeds_from_displacement(const Frame& a, const Frame& b
     double sum = 0;
     for (int i = 0; i < N; ++i) {
       double s2 = 0;
-      for (int k = 0; k < d; ++k) {
+      for (int k = 0; k < 2; ++k) {
         const double dx = rb[i * d + k] - ra[i * d + k] - shift[k];
         s2 += dx * dx;
       }
