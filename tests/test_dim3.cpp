@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -203,6 +204,7 @@ TEST_CASE("a 3D population runs 1 s with dopri5 and rosenbrock, and its frames r
     REQUIRE_NOTHROW(sim.advance_to(1.0));
     CHECK(sim.population().r.allFinite());
     CHECK(sim.stats().accepted > 0);
+    CHECK(sim.stats().explicit_steps < sim.stats().accepted);  // rosenbrock: implicit steps, 3N unknowns per block
     const Frame f = sim.frame(true, true);
     REQUIRE(f.dims == 3);
     TrajectoryMeta meta;
@@ -240,7 +242,13 @@ TEST_CASE("analysis of a 3D frame measures the substrate plane (x, y): as the 2D
   s2.advance_to(30.0);
   s3.advance_to(30.0);
   Frame b2 = s2.frame(true, false), b3 = s3.frame(true, false);
-  // The 3D frame with exactly the 2D run's x, y (the runs agree to rounding) and z raised.
+  // With contacts and periodic images on the plane too, the 3D run follows the 2D one.
+  double worst = 0;
+  for (int p = 0; p < b2.particles(); ++p)
+    for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(b3.position[3 * p + k] - b2.position[2 * p + k]));
+  MESSAGE("largest x, y difference of the 3D run after 30 s: " << worst << " m");
+  CHECK(worst <= 1e-12 * m.domain.side);
+  // The 3D frame with exactly the 2D run's x, y and z raised.
   for (int p = 0; p < b2.particles(); ++p) {
     b3.position[3 * p] = b2.position[2 * p];
     b3.position[3 * p + 1] = b2.position[2 * p + 1];
