@@ -105,3 +105,16 @@ TEST_CASE("HeadTailAdhesion: scenario keys, units and the leave-out rule") {
   CHECK_THROWS_WITH_AS(parse_scenario("[guiding]\nmax_force = -1\n", "x.toml"),
                        "x.toml: guiding.max_force: -1 is out of range; allowed: > 0 pN", ScenarioError);
 }
+
+TEST_CASE("HeadTailAdhesion in 3D: the same pair lifted to z = W/2 gives the same forces, none along z") {
+  const ModelParams m = guided();
+  const Population p2 = follower_and_leader(m.cell, 0.1e-6);
+  Population p3;
+  p3.resize(2, m.cell.N, 3);
+  p3.r.leftCols(2) = p2.r;
+  p3.r.col(2).setConstant(0.25e-6);
+  const Positions F2 = forces(m, p2), F3 = forces(m, p3);
+  CHECK((F3.leftCols(2) - F2).cwiseAbs().maxCoeff() <= 1e-9 * F2.cwiseAbs().maxCoeff());
+  CHECK(F3.col(2).cwiseAbs().maxCoeff() == 0);
+  CHECK(F3(0, 0) > 0);  // the follower's head pulled forward in 3D too
+}

@@ -14,19 +14,25 @@ int head_segment(const Population& pop, int c) { return pop.ke[c] > 0 ? 0 : pop.
 int tail_segment(const Population& pop, int c) { return pop.ke[c] > 0 ? pop.N - 2 : 0; }
 }  // namespace
 
-Eigen::Vector2d HeadTailAdhesion::pair_force(const Positions& r, int h, int t, double& s, double& u) const {
-  const Eigen::Vector2d a1 = r.row(h), b1 = r.row(h + 1);
-  const Eigen::Vector2d shift = periodic_shift(a1, r.row(t).transpose(), box_);
-  const Eigen::Vector2d a2 = r.row(t).transpose() + shift, b2 = r.row(t + 1).transpose() + shift;
-  const ClosestPoints cp = closest_points(a1, b1, a2, b2);
+template <int D>
+VecD<D> HeadTailAdhesion::pair_force(const Positions& r, int h, int t, double& s, double& u) const {
+  const VecD<D> a1 = at<D>(r, h), b1 = at<D>(r, h + 1);
+  const VecD<D> shift = periodic_shift<D>(a1, at<D>(r, t), box_);
+  const VecD<D> a2 = at<D>(r, t) + shift, b2 = at<D>(r, t + 1) + shift;
+  const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
   s = cp.s;
   u = cp.t;
   const double d = std::sqrt(cp.dist2);
-  if (!(d > W_ && d < W_ + d_g_)) return Eigen::Vector2d::Zero();
+  if (!(d > W_ && d < W_ + d_g_)) return VecD<D>::Zero();
   return (-k_ * (d - W_) / d) * cp.d;  // cp.d points from the tail to the head: pull the head back
 }
 
 void HeadTailAdhesion::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  with_dim(ctx.r.cols(), [&](auto D) { add_forces<D.value>(ctx, first, last, F); });
+}
+
+template <int D>
+void HeadTailAdhesion::add_forces(const ForceContext& ctx, int first, int last, Positions& F) const {
   const Population& pop = ctx.pop;
   const int N = pop.N, spc = N - 1;
   for (int c = first; c < last; ++c) {
@@ -36,17 +42,17 @@ void HeadTailAdhesion::add(const ForceContext& ctx, int first, int last, Positio
       const int cq = q / spc, j = q % spc;
       if (j != tail_segment(pop, cq) || (cq == c && j == hs)) return;
       double s, u;
-      const Eigen::Vector2d f = pair_force(ctx.r, c * N + hs, cq * N + j, s, u);
-      F.row(c * N + hs) += (1 - s) * f;
-      F.row(c * N + hs + 1) += s * f;
+      const VecD<D> f = pair_force<D>(ctx.r, c * N + hs, cq * N + j, s, u);
+      at<D>(F, c * N + hs) += (1 - s) * f;
+      at<D>(F, c * N + hs + 1) += s * f;
     });
     ctx.grid->for_each_candidate(c * spc + ts, [&](int q) {  // c's tail near another's head
       const int cq = q / spc, j = q % spc;
       if (j != head_segment(pop, cq) || (cq == c && j == ts)) return;
       double s, u;
-      const Eigen::Vector2d f = pair_force(ctx.r, cq * N + j, c * N + ts, s, u);
-      F.row(c * N + ts) -= (1 - u) * f;
-      F.row(c * N + ts + 1) -= u * f;
+      const VecD<D> f = pair_force<D>(ctx.r, cq * N + j, c * N + ts, s, u);
+      at<D>(F, c * N + ts) -= (1 - u) * f;
+      at<D>(F, c * N + ts + 1) -= u * f;
     });
   }
 }

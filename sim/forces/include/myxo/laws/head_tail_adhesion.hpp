@@ -22,7 +22,10 @@ class HeadTailAdhesion final : public ForceTerm {
  private:
   // The force on the head segment of the pair (head segment first row h, tail segment first row
   // t); zero outside W < d < W + d_g. s, u: the closest points' parameters on head and tail.
-  Eigen::Vector2d pair_force(const Positions& r, int h, int t, double& s, double& u) const;
+  template <int D>
+  VecD<D> pair_force(const Positions& r, int h, int t, double& s, double& u) const;
+  template <int D>
+  void add_forces(const ForceContext& ctx, int first, int last, Positions& F) const;
   double k_, d_g_, W_, box_;
 };
 
