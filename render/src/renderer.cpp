@@ -18,6 +18,7 @@
 #include "text_overlay.hpp"
 #include "tile_pass.hpp"
 #include "floor_pass.hpp"
+#include "myxo/units.hpp"
 
 namespace myxo::render {
 using namespace detail;
@@ -137,7 +138,7 @@ struct Renderer::Impl {
   void furniture(const Frame& f, const Layout& L, const Camera& cam, const Scale& scale) {
     BarStyle st{L.font, {40, 40, 40}};
     const int baseline_top = L.top - L.font * 5 / 8;
-    const long minutes = std::lround(std::floor(f.time / 60.0 + 1e-9));
+    const long minutes = std::lround(std::floor(units::to_min(f.time) + 1e-9));
     char buf[64];
     std::snprintf(buf, sizeof buf, "%s%ld:%02ld h", minutes < 0 ? "-" : "", std::labs(minutes) / 60,
                   std::labs(minutes) % 60);
@@ -253,8 +254,8 @@ struct Renderer::Impl {
 cv::Point2d Renderer::world_to_pixel(double x_m, double y_m, double z_m) const {
   const auto& c = impl_->last_cam;
   const float* vp = impl_->last_vp;
-  Eigen::Vector4f q = c.view_proj * Eigen::Vector4f(static_cast<float>(x_m * 1e6), static_cast<float>(y_m * 1e6),
-                                                    static_cast<float>(z_m * 1e6), 1.0f);
+  Eigen::Vector4f q = c.view_proj * Eigen::Vector4f(static_cast<float>(units::to_um(x_m)), static_cast<float>(units::to_um(y_m)),
+                                                    static_cast<float>(units::to_um(z_m)), 1.0f);
   const double nx = q.x() / q.w(), ny = q.y() / q.w();
   const double gx = vp[0] + (nx + 1) * 0.5 * vp[2], gy = vp[1] + (ny + 1) * 0.5 * vp[3];
   return {gx, impl_->opt.height - gy};

@@ -1,4 +1,5 @@
 #include "scene.hpp"
+#include "myxo/units.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,8 +11,8 @@
 
 namespace myxo::render::detail {
 namespace {
-constexpr double kUm = 1e-6;
-constexpr double kUmPerMin = 1e-6 / 60.0;
+constexpr double kUm = units::um;  // the renderer draws in um
+constexpr double kUmPerMin = units::um_per_min;
 
 void fail(const std::string& m) { throw std::invalid_argument("render: " + m); }
 

@@ -3,10 +3,11 @@
 #include <random>
 
 #include "myxo/render_testing.hpp"
+#include "myxo/units.hpp"
 
 namespace myxo::render::testing {
 namespace {
-constexpr double um = 1e-6, um_min = 1e-6 / 60.0;
+constexpr double um = units::um, um_min = units::um_per_min;
 
 void add_cell(Frame& f, const double* xy, double speed, int8_t dir, int32_t cluster) {
   for (int i = 0; i < f.N; ++i) {
