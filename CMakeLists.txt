@@ -18,6 +18,10 @@ if(MYXO_WERROR)
 endif()
 if(MYXO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 with -fsanitize reports std::variant<..., std::string> moves (myxo/keys.hpp's KeyValue)
+  # as "may be used uninitialized" at -O2: a false positive of the instrumented code. The
+  # Release build keeps the warning as an error.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

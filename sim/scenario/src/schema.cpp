@@ -15,7 +15,6 @@ namespace myxo::schema {
 namespace {
 
 using S = Scenario;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 SKey text_key(std::string path, std::string note, std::string doc, std::string& (*field)(S&)) {
   SKey k;
@@ -207,7 +206,6 @@ std::vector<SKey> core_keys() {
   k.push_back(real_key<S>("output.camera_elevation", unit::degree, Range::between(5, 90),
                           [](S& s) -> double& { return s.output.camera_elevation; }, "",
                           "perspective: the view's angle above the substrate", "perspective"));
-  (void)kInf;
   return k;
 }
 

@@ -80,8 +80,6 @@ struct Key : KeyInfo {
   std::function<void(Target&, const KeyValue&)> set;
 };
 
-// The allowed text of a key, as printed in errors and in docs/SCENARIOS.md: "> 0 N/m",
-// "2 .. 100", ">= 0 min (at most one of ...)", "distributed, rear".
 inline std::string format_number(double v) {  // %g; whole numbers up to 1e9 in full
   char buf[64];
   if (std::abs(v) < 1e9 && v == std::floor(v))
@@ -91,7 +89,8 @@ inline std::string format_number(double v) {  // %g; whole numbers up to 1e9 in 
   return buf;
 }
 
-inline std::string range_text(const Range& r, const char* unit_name, KeyType /*type*/) {
+// "> 0 N/m", "2 .. 100", "> 0 and <= 180 degrees", "finite um".
+inline std::string range_text(const Range& r, const char* unit_name) {
   // Bounds at the integer limits only guard a conversion: not worth printing.
   const bool lo = std::isfinite(r.lo) && r.lo > -2147483647.0, hi = std::isfinite(r.hi) && r.hi < 2147483647.0;
   std::string s;
@@ -110,6 +109,8 @@ inline std::string range_text(const Range& r, const char* unit_name, KeyType /*t
   return s;
 }
 
+// The allowed text of a key, as printed in errors and in docs/SCENARIOS.md: "> 0 N/m",
+// "2 .. 100", ">= 0 min (at most one of ...)", "distributed, rear".
 template <class Target>
 std::string allowed_text(const Key<Target>& k) {
   std::string s;
@@ -121,7 +122,7 @@ std::string allowed_text(const Key<Target>& k) {
     s = k.note;
     return s;
   } else {
-    s = range_text(k.range, k.unit.name, k.type);
+    s = range_text(k.range, k.unit.name);
   }
   if (!k.note.empty()) s += (s.empty() ? "" : " ") + std::string("(") + k.note + ")";
   return s;
