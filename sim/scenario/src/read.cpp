@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -19,6 +18,8 @@
 #include <toml++/toml.h>
 
 #include "check.hpp"
+#include "input_text.hpp"
+#include "myxo/input_file.hpp"
 #include "myxo/force_law.hpp"
 #include "schema.hpp"
 
@@ -104,7 +105,7 @@ std::string describe(const toml::node& n) {
       if constexpr (toml::is_value<decltype(x)>) os << x;  // strings print quoted
     });
   }
-  return os.str();
+  return input_file::shown(os.str());  // a 200 kB string is not echoed whole
 }
 
 const char* type_word(KeyType t) {
@@ -203,6 +204,7 @@ std::string one_line(std::string s) {
 }
 
 toml::table parse_table(const std::string& text, const std::string& origin) {
+  input_text::check_nesting(text, origin);  // before toml++: its recursion has no depth limit for keys
   try {
     return toml::parse(text, std::string_view(origin));
   } catch (const toml::parse_error& e) {
@@ -210,6 +212,15 @@ toml::table parse_table(const std::string& text, const std::string& origin) {
     throw ScenarioError(one_line(origin + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
                                  ": TOML syntax error: " + std::string(e.description())));
   }
+}
+
+// True when the table (or a table in it) holds a value: "[cell]" alone is no key.
+bool has_value(const toml::table& t) {
+  for (auto&& [k, v] : t) {
+    (void)k;
+    if (!v.is_table() || has_value(*v.as_table())) return true;
+  }
+  return false;
 }
 
 std::string base_dir_of(const std::string& source) {
@@ -308,11 +319,11 @@ Scenario load_scenario(const std::string& path) {
     else if (fs::exists(dir / p, ec))
       p = (dir / p).string();
   }
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_scenario(buf.str(), p);
+  if (!fs::exists(p, ec)) throw ScenarioError(path + ": cannot open scenario file");
+  toml::table t = parse_table(input_text::read_file(p), p);
+  if (!has_value(t))  // parse_scenario("") keeps giving the defaults (tests); a file must say something
+    throw ScenarioError(p + ": no keys: an empty scenario would run the 500-cell 4 h default; write at least one key");
+  return convert(std::move(t), p, base_dir_of(p), p, fs::path(p).stem().string());
 }
 
 void apply_override(Scenario& s, const std::string& assignment) { apply_all(s, {assignment}); }
