@@ -104,6 +104,12 @@ void cross_keys(const Scenario& s, const std::string& o) {
          format_number(to_min(out.frame_interval)) + " is out of range (output.duration is " +
              format_number(to_min(out.duration)) + " min)",
          schema::allowed("output.frame_interval"));
+  if (!(out.duration / out.frame_interval <= schema::kMaxFrames))
+    fail(o, "output.frame_interval",
+         format_number(to_min(out.frame_interval)) + " is out of range (" + format_number(out.duration / out.frame_interval) +
+             " frames over output.duration = " + format_number(to_min(out.duration)) + " min; at most " +
+             format_number(schema::kMaxFrames) + " frames)",
+         schema::allowed("output.frame_interval"));
   if (out.width % 2 != 0) out_of_range(o, "output.width", std::to_string(out.width));
   if (out.height % 2 != 0) out_of_range(o, "output.height", std::to_string(out.height));
 }

@@ -178,11 +178,12 @@ std::vector<SKey> core_keys() {
                           [](S& s) -> double& { return s.model.solver.min_step; }, "",
                           "a step below this is a numerical failure", "at most solver.initial_step"));
 
-  k.push_back(real_key<S>("output.duration", unit::minute, Range::positive(),
+  // At most 1e6 min (~1.9 years simulated): a finite run; output.frame_interval bounds the frames.
+  k.push_back(real_key<S>("output.duration", unit::minute, Range{0, 1e6, true, false},
                           [](S& s) -> double& { return s.output.duration; }, "", "simulated time"));
   k.push_back(real_key<S>("output.frame_interval", unit::minute, Range::positive(),
                           [](S& s) -> double& { return s.output.frame_interval; }, "", "simulated time between frames",
-                          "at most output.duration"));
+                          "at most output.duration, at least output.duration / " + format_number(kMaxFrames)));
   k.push_back(real_key<S>("output.fps", unit::none, Range{0, 120, true, false}, [](S& s) -> double& { return s.output.fps; },
                           "", "movie frames per second"));
   k.push_back(string_choice("output.colouring", {"plain", "speed", "strain", "cluster", "orientation"},

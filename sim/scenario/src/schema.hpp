@@ -13,6 +13,10 @@ namespace myxo::schema {
 
 using SKey = Key<Scenario>;
 
+// Frames of one run at most (output.duration / output.frame_interval): 1e6 frames of 500 cells
+// are ~100 GB of trajectory already.
+constexpr double kMaxFrames = 1e6;
+
 // Core keys then the laws' keys, in reading order.
 const std::vector<SKey>& keys();
 const SKey* find(std::string_view path);
