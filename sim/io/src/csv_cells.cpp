@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "myxo/input_file.hpp"
 #include "myxo/units.hpp"
 
 namespace myxo {
@@ -42,8 +43,11 @@ const char* const kHeader = "cell,particle,x_um,y_um,direction";
 }  // namespace
 
 CsvCells read_cells_csv(const std::string& path) {
+  const std::string problem = input_file::problem(path, kMaxCsvBytes);
+  if (!problem.empty()) throw std::runtime_error(path + ": " + problem);
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open file");
+  using input_file::shown;
   int line_no = 0;
   auto fail = [&](int line, const std::string& what) {
     throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
@@ -53,7 +57,7 @@ CsvCells read_cells_csv(const std::string& path) {
     char* end = nullptr;
     long v = std::strtol(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0' || errno == ERANGE || v < 0 || v > 1000000000)
-      fail(line_no, std::string(column) + " must be a non-negative integer, got '" + s + "'");
+      fail(line_no, std::string(column) + " must be a non-negative integer, got '" + shown(s) + "'");
     return static_cast<int>(v);
   };
   auto parse_double = [&](const std::string& s, const char* column) {
@@ -61,7 +65,7 @@ CsvCells read_cells_csv(const std::string& path) {
     char* end = nullptr;
     double v = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      fail(line_no, std::string(column) + " must be a finite number, got '" + s + "'");
+      fail(line_no, std::string(column) + " must be a finite number, got '" + shown(s) + "'");
     return v;
   };
 
@@ -86,13 +90,14 @@ CsvCells read_cells_csv(const std::string& path) {
 
   for (std::string raw; std::getline(in, raw);) {
     ++line_no;
+    if (line_no == 1 && raw.compare(0, 3, "\xEF\xBB\xBF") == 0) raw.erase(0, 3);  // UTF-8 byte order mark
     const std::string line = trim(raw);
     if (line.empty() || line[0] == '#') continue;
     auto f = split(line);
     if (!header_seen) {
       bool ok = f.size() == kNumColumns;
       for (size_t i = 0; ok && i < kNumColumns; ++i) ok = f[i] == kColumns[i];
-      if (!ok) fail(line_no, std::string("expected header '") + kHeader + "', got '" + line + "'");
+      if (!ok) fail(line_no, std::string("expected header '") + kHeader + "', got '" + shown(line) + "'");
       header_seen = true;
       continue;
     }
@@ -106,7 +111,7 @@ CsvCells read_cells_csv(const std::string& path) {
     int dir = 0;
     if (f[4] == "1" || f[4] == "+1") dir = 1;
     else if (f[4] == "-1") dir = -1;
-    else fail(line_no, "direction must be +1 or -1, got '" + f[4] + "'");
+    else fail(line_no, "direction must be +1 or -1, got '" + shown(f[4]) + "'");
 
     if (c != cell) {
       if (c != cell + 1)
@@ -128,11 +133,12 @@ CsvCells read_cells_csv(const std::string& path) {
       fail(line_no, "cell " + std::to_string(c) + " has more particles than cell 0 (N=" + std::to_string(out.N) +
                         ", inconsistent N)");
     if (dir != cell_dir)
-      fail(line_no, "cell " + std::to_string(c) + ": direction " + f[4] + " differs from " +
+      fail(line_no, "cell " + std::to_string(c) + ": direction " + shown(f[4]) + " differs from " +
                         (cell_dir > 0 ? "+1" : "-1") + " given on line " + std::to_string(cell_dir_line) +
                         " (direction must agree within a cell)");
     out.xy_m.push_back(um_to_m(x));
     out.xy_m.push_back(um_to_m(y));
+    out.line.push_back(line_no);
     ++count;
     last_row_line = line_no;
   }
