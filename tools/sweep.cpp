@@ -26,6 +26,7 @@
 #include "myxo/h5md.hpp"
 #include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
+#include "myxo/run_lock.hpp"
 #include "myxo/scenario.hpp"
 #include "myxo/units.hpp"
 #include "sweep_internal.hpp"
@@ -115,7 +116,7 @@ void run_one(const SweepSpec& spec, Job& job) {
   SweepRow& row = job.row;
   const fs::path dir = row.dir;
   const Scenario s = run_scenario_of(spec, job.values, row.seed);
-  fs::create_directories(dir);
+  const RunLock lock(dir.string());  // like `myxo run`: no other run in this folder meanwhile
   const fs::path traj = dir / "trajectory.h5";
   std::error_code ec;
 
@@ -166,8 +167,8 @@ void run_one(const SweepSpec& spec, Job& job) {
   }
   if (!complete) {
     fs::remove_all(dir / "analysis", ec);  // analysis of an older, unfinished trajectory
-    output::write_file_atomic((dir / "scenario.toml").string(), s.resolved_toml + "\n");
     RunOptions opt;
+    opt.scenario_copy = (dir / "scenario.toml").string();
     opt.trajectory = traj.string();
     opt.summary = (dir / "summary.json").string();
     opt.resume = resume;
@@ -200,7 +201,7 @@ std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_di
     for (const Job& j : jobs)
       if (!dirs.insert(j.row.dir).second) throw ScenarioError("<sweep>: two runs map to the directory " + j.row.dir);
   }
-  fs::create_directories(out_dir);
+  const RunLock lock(out_dir);  // one sweep per folder (table.csv); each run locks its own folder too
   const fs::path table = fs::path(out_dir) / "table.csv";
   std::mutex mu;
   output::write_file_atomic(table.string(), table_text(spec, jobs));

@@ -116,10 +116,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     {
       const TrajectoryReader reader(opt.trajectory);
       if (!reader.has_checkpoint())
-        throw std::runtime_error(opt.trajectory + ": no checkpoint to resume from; run without --resume");
+        throw ScenarioError(opt.trajectory + ": no checkpoint to resume from; run without --resume");
       if (reader.meta().scenario_text != s.resolved_toml)
-        throw std::runtime_error(opt.trajectory +
-                                 ": was written by a different scenario (or other --set values); cannot resume");
+        throw ScenarioError(opt.trajectory + ": was written by a different scenario (or other --set values); cannot "
+                            "resume (nothing was written)");
       const Checkpoint ck = reader.checkpoint();
       ck_frame = reader.checkpoint_frame();
       pop = init::from_frame(reader.read(ck_frame));
@@ -140,6 +140,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       writer = std::make_unique<TrajectoryWriter>(opt.trajectory, make_meta(s, m, sim->population().cells(), pjson));
   }
 
+  if (!opt.scenario_copy.empty()) write_text(opt.scenario_copy, s.resolved_toml);  // after the resume checks
   const long last = static_cast<long>(std::floor(duration / interval + 1e-9));
   auto frame_time = [&](long k) { return k > last ? duration : k * interval; };
   const long total = last + (frame_time(last) < duration - 1e-9 ? 1 : 0);
@@ -181,6 +182,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     if (!opt.summary.empty())
       write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), k == total ? "complete" : "running"));
     if (opt.on_frame) opt.on_frame(f, *sim);
+    if (k < total && opt.stop && opt.stop()) {
+      if (!opt.summary.empty())
+        write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), "interrupted"));
+      result.interrupted = true;
+      break;
+    }
   }
   if (writer) writer->close();
   result.advice = sim->integrator_advice();

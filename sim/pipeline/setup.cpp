@@ -1,14 +1,38 @@
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 
 #include "myxo/csv_cells.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/init.hpp"
+#include "myxo/input_file.hpp"
 #include "myxo/pipeline.hpp"
+#include "myxo/units.hpp"
 
 namespace myxo {
+namespace {
 
-Population initial_population(const Scenario& s, const ModelParams& m) {
+// A periodic run wraps every position into the box; one farther than kFarSides box sides from
+// it is a unit mistake or a typo, not a placement (1e6 um in a 28 um box would wrap silently).
+constexpr double kFarSides = 10;
+
+void check_near_box(const CsvCells& csv, const std::string& file, double side) {
+  const double lo = -kFarSides * side, hi = (1 + kFarSides) * side;
+  for (size_t p = 0; p < csv.line.size(); ++p) {
+    const double x = csv.xy_m[2 * p], y = csv.xy_m[2 * p + 1];
+    if (x < lo || x > hi || y < lo || y > hi)
+      throw ScenarioError(file + ":" + std::to_string(csv.line[p]) + ": position (" + format_number(units::to_um(x)) +
+                          ", " + format_number(units::to_um(y)) + ") um is far outside the periodic box; allowed: " +
+                          format_number(units::to_um(lo)) + " .. " + format_number(units::to_um(hi)) + " um (" +
+                          format_number(kFarSides) + " box sides of domain.side = " +
+                          format_number(units::to_um(side)) + " um around it)");
+  }
+}
+
+}  // namespace
+
+// initial_population without the scenario's name in its messages.
+static Population initial_population_of(const Scenario& s, const ModelParams& m) {
   // The initial configuration draws from its own stream, so the run's stream
   // (reversal times) does not depend on how many placements were tried.
   Rng rng(s.seed * 0x9E3779B97F4A7C15ull + 0x5851F42D4C957F2Dull);
@@ -32,6 +56,8 @@ Population initial_population(const Scenario& s, const ModelParams& m) {
       return p;
     }
     case InitKind::H5md: {
+      if (const std::string why = input_file::problem(in.file, UINTMAX_MAX); !why.empty())
+        throw ScenarioError(in.file + ": " + why);  // HDF5 would block on a FIFO
       const TrajectoryReader reader(in.file);
       Population p = init::from_frame(reader.read(in.frame));
       if (p.N != m.cell.N)
@@ -40,14 +66,28 @@ Population initial_population(const Scenario& s, const ModelParams& m) {
       return p;
     }
     case InitKind::Csv: {
-      const CsvCells csv = read_cells_csv(in.file);
+      CsvCells csv;
+      try {
+        csv = read_cells_csv(in.file);
+      } catch (const std::runtime_error& e) {
+        throw ScenarioError(e.what());  // bad input: exit code 2 like a bad scenario
+      }
       if (csv.N != m.cell.N)
-        throw std::runtime_error(in.file + ": cells have " + std::to_string(csv.N) +
-                                 " particles, scenario cell.particles = " + std::to_string(m.cell.N));
+        throw ScenarioError(in.file + ": cells have " + std::to_string(csv.N) +
+                            " particles, scenario cell.particles = " + std::to_string(m.cell.N));
+      if (m.domain.periodic) check_near_box(csv, in.file, box);
       return init::from_positions(csv.N, csv.xy_m, csv.direction);
     }
   }
   throw std::logic_error("unknown init kind");
+}
+
+Population initial_population(const Scenario& s, const ModelParams& m) {
+  try {
+    return initial_population_of(s, m);
+  } catch (const ScenarioError& e) {  // name the scenario and the key too: "<scenario>: init.file: <file>: ..."
+    throw ScenarioError((s.source.empty() ? std::string("<scenario>") : s.source) + ": init.file: " + e.what());
+  }
 }
 
 }  // namespace myxo

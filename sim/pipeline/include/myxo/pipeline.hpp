@@ -25,10 +25,14 @@ struct FrameNeeds {
 struct RunOptions {
   std::string trajectory;  // H5MD path to write ("" for none)
   std::string summary;     // summary.json path ("" for none)
+  std::string scenario_copy;  // scenario.toml path ("" for none): resolved_toml, written once a resume is accepted
   bool resume = false;     // continue the trajectory from its last checkpoint
   FrameNeeds needs;
   // Called after each frame with (frame, progress in [0,1]); may throw to abort.
   std::function<void(const Frame&, const Simulation&)> on_frame;
+  // Asked after each frame (after on_frame): true stops the run cleanly, the summary says
+  // "interrupted" and RunResult::interrupted is set (a signal handler's flag).
+  std::function<bool()> stop;
 };
 
 struct RunResult {
@@ -37,13 +41,16 @@ struct RunResult {
   double simulated = 0;  // s, simulated time reached (of the whole run, also after a resume)
   double started = 0;    // s, simulated time this invocation started from (the checkpoint's on resume, else 0)
   bool resumed = false;
+  bool interrupted = false;  // RunOptions::stop said stop before the last frame
   std::string advice;  // the integrator's note on its choice (e.g. stiffness detected)
 };
 
 // Runs the scenario to output.duration, emitting a frame at t = 0 and every
 // output.frame_interval. Writes the trajectory (flushed after every frame, with
 // a checkpoint so an interrupted run can resume) and the summary ("running" after
-// every frame, "complete" at the end). A run that becomes unstable closes the
+// every frame, "complete" at the end, "interrupted" when RunOptions::stop stopped it). A resume
+// of a trajectory without a checkpoint or of another scenario throws ScenarioError before
+// anything is written. A run that becomes unstable closes the
 // trajectory (every finished frame readable), writes the summary with status
 // "failed" and the message under "error", and rethrows the IntegrationError.
 RunResult run_scenario(const Scenario& s, const RunOptions& opt);
