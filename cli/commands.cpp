@@ -18,6 +18,7 @@
 #include "myxo/pipeline.hpp"
 #include "myxo/precision.hpp"
 #include "myxo/render.hpp"
+#include "myxo/run_lock.hpp"
 #include "myxo/sweep.hpp"
 #include "myxo/units.hpp"
 #include "progress.hpp"
@@ -89,7 +90,8 @@ void print_stats(const Scenario& s, const RunResult& r) {
               r.stats.accepted, r.stats.rejected, r.stats.rhs_evaluations, r.stats.reversals, r.frames);
 }
 
-// Runs a scenario with a progress bar and clean stop on SIGINT/SIGTERM.
+// Runs a scenario with a progress bar and clean stop on SIGINT/SIGTERM (RunResult::interrupted,
+// the summary says "interrupted").
 RunResult run_with_progress(const Scenario& s, RunOptions opt) {
   install_interrupt_handler();
   Progress bar(s.output.duration, s.name);
@@ -97,8 +99,8 @@ RunResult run_with_progress(const Scenario& s, RunOptions opt) {
   opt.on_frame = [&](const Frame& f, const Simulation& sim) {
     if (user) user(f, sim);
     bar.update(f.time);
-    if (interrupted()) throw Interrupted();
   };
+  opt.stop = [] { return interrupted(); };
   RunResult r;
   try {
     r = run_scenario(s, opt);
@@ -112,26 +114,30 @@ RunResult run_with_progress(const Scenario& s, RunOptions opt) {
 
 }  // namespace
 
-int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool no_velocity) {
+int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool overwrite, bool no_velocity) {
+  if (resume && overwrite) throw std::invalid_argument("run: --resume and --overwrite exclude each other");
   const Scenario s = load(a);
-  fs::create_directories(out_dir);
+  const RunLock lock(out_dir);  // before anything is written in the folder; held until we return
+  const std::string status = run_status(out_dir);
+  if (!resume && !overwrite && (status == "complete" || status == "failed"))
+    throw std::invalid_argument(out_dir + ": holds a finished run (summary.json: " + status +
+                                "); use --overwrite to run again there, --resume to continue it, or another --out");
   RunOptions opt;
   opt.trajectory = (fs::path(out_dir) / "trajectory.h5").string();
   opt.summary = (fs::path(out_dir) / "summary.json").string();
+  opt.scenario_copy = (fs::path(out_dir) / "scenario.toml").string();  // written once a resume is accepted
   opt.resume = resume;
   opt.needs = frame_needs(render::parse_colouring(s.output.colouring));  // what the scenario's movie will need
   opt.needs.velocity = !no_velocity;
-  {
-    std::ofstream(fs::path(out_dir) / "scenario.toml") << s.resolved_toml;
-  }
   try {
     const RunResult r = run_with_progress(s, opt);
+    if (r.interrupted) {
+      std::fprintf(stderr, "\nmyxo: interrupted; %s holds every finished frame; continue with --resume\n",
+                   opt.trajectory.c_str());
+      return interrupt_exit_code();
+    }
     print_stats(s, r);
     std::printf("wrote %s and %s\n", opt.trajectory.c_str(), opt.summary.c_str());
-  } catch (const Interrupted&) {
-    std::fprintf(stderr, "\nmyxo: interrupted; %s holds every finished frame; continue with --resume\n",
-                 opt.trajectory.c_str());
-    return 130;
   } catch (const IntegrationError& e) {
     std::fprintf(stderr, "myxo: error: %s (%s holds every finished frame; %s says \"failed\")\n", e.what(),
                  opt.trajectory.c_str(), opt.summary.c_str());
@@ -144,6 +150,12 @@ int cmd_movie(const ScenarioArgs& a, const RenderArgs& ra, const std::string& ou
   const Scenario s = load(a);
   const std::string out = out_arg.empty() ? s.name + ".mp4" : out_arg;
   const render::RenderOptions ro = render_options(s, ra);
+  // The trajectory's folder is locked like a run's: no second writer of a file in it.
+  std::unique_ptr<RunLock> lock;
+  if (!trajectory.empty()) {
+    const fs::path parent = fs::path(trajectory).parent_path();
+    lock = std::make_unique<RunLock>(parent.empty() ? std::string(".") : parent.string());
+  }
   ensure_parent(out);
   render::Renderer renderer(ro);
   render::VideoWriter video(out, s.output.fps, cv::Size(ro.width, ro.height));
@@ -152,13 +164,12 @@ int cmd_movie(const ScenarioArgs& a, const RenderArgs& ra, const std::string& ou
   opt.needs = frame_needs(ro.colouring);
   opt.on_frame = [&](const Frame& f, const Simulation&) { video.write(renderer.draw(f)); };
   int code = 0;
-  RunResult r;
-  try {
-    r = run_with_progress(s, opt);
-    print_stats(s, r);
-  } catch (const Interrupted&) {
+  const RunResult r = run_with_progress(s, opt);
+  if (r.interrupted) {
     std::fprintf(stderr, "\nmyxo: interrupted; the movie holds the frames made so far\n");
-    code = 130;
+    code = interrupt_exit_code();
+  } else {
+    print_stats(s, r);
   }
   video.close();
   std::printf("wrote %s (%d frames, %.1f s at %.0f fps)\n", out.c_str(), video.frames(), video.frames() / s.output.fps,
@@ -212,7 +223,7 @@ int cmd_render(const std::string& trajectory, const RenderArgs& ra, const std::s
   bar.finish();
   video.close();
   std::printf("wrote %s (%d frames)\n", out.c_str(), video.frames());
-  return interrupted() ? 130 : 0;
+  return interrupted() ? interrupt_exit_code() : 0;
 }
 
 int cmd_calibrate(double k_a, int particles, double length_um, double width_um, double k_linear) {
@@ -263,13 +274,19 @@ int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
   install_interrupt_handler();
   const size_t total = expand_sweep(spec, out_dir).size();
   size_t done = 0;
-  const std::vector<SweepRow> rows = run_sweep(spec, out_dir, [&](const SweepRow& r) {
-    ++done;
-    std::printf("[%zu/%zu] %s: %s%s (final C = %.3f, %.0f s)\n", done, total, r.dir.c_str(), r.status.c_str(),
-                r.skipped ? ", skipped" : "", r.final_alignment, r.wall_s);
-    std::fflush(stdout);
-    if (interrupted()) throw Interrupted();
-  });
+  std::vector<SweepRow> rows;
+  try {
+    rows = run_sweep(spec, out_dir, [&](const SweepRow& r) {
+      ++done;
+      std::printf("[%zu/%zu] %s: %s%s (final C = %.3f, %.0f s)\n", done, total, r.dir.c_str(), r.status.c_str(),
+                  r.skipped ? ", skipped" : "", r.final_alignment, r.wall_s);
+      std::fflush(stdout);
+      if (interrupted()) throw Interrupted();
+    });
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "myxo sweep: interrupted; finished runs are kept, running the sweep again resumes it\n");
+    return interrupt_exit_code();
+  }
   const auto failed = std::count_if(rows.begin(), rows.end(), [](const SweepRow& r) { return r.status.rfind("failed", 0) == 0; });
   std::printf("wrote %s/table.csv (%zu runs", out_dir.c_str(), rows.size());
   if (failed > 0) std::printf(", %ld failed: see the status column; a failed run is not run again until its directory is deleted", static_cast<long>(failed));
@@ -317,7 +334,7 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
     });
   } catch (const Interrupted&) {
     std::fprintf(stderr, "myxo precision: interrupted; nothing written\n");
-    return 130;
+    return interrupt_exit_code();
   }
   const std::string csv = (fs::path(out_dir) / "precision.csv").string();
   write_precision_csv(rep, csv);

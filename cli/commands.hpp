@@ -19,7 +19,7 @@ struct RenderArgs {
   bool no_furniture = false;
 };
 
-int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool no_velocity);
+int cmd_run(const ScenarioArgs& a, const std::string& out_dir, bool resume, bool overwrite, bool no_velocity);
 int cmd_movie(const ScenarioArgs& a, const RenderArgs& r, const std::string& out, const std::string& trajectory);
 int cmd_render(const std::string& trajectory, const RenderArgs& r, const std::string& out, double fps,
                double still_time_min);

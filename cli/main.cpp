@@ -1,7 +1,9 @@
 // myxo: headless simulator and movie generator for gliding myxobacteria.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
 #include "myxo/scenario.hpp"
@@ -14,10 +16,27 @@ void add_scenario_args(CLI::App* cmd, myxo::cli::ScenarioArgs& a) {
   cmd->add_option("--threads", a.threads, "worker threads (0: all cores; default: the scenario's)");
 }
 
+// A finite number in [lo, hi] (> lo when lo_open): CLI::Range lets NaN through.
+CLI::Validator real_in(double lo, double hi, bool lo_open, const std::string& text) {
+  return CLI::Validator(
+      [=](std::string& v) -> std::string {
+        double x = 0;
+        size_t used = 0;
+        try {
+          x = std::stod(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        const bool ok = used == v.size() && std::isfinite(x) && (lo_open ? x > lo : x >= lo) && x <= hi;
+        return ok ? std::string() : "'" + v + "' is out of range; allowed: " + text;
+      },
+      text);
+}
+
 void add_render_args(CLI::App* cmd, myxo::cli::RenderArgs& r) {
   cmd->add_option("--colouring", r.colouring, "plain | speed | strain | cluster | orientation (default: the scenario's)");
   cmd->add_option("--view", r.view, "top | perspective | front (default: the scenario's output.view)");
-  cmd->add_option("--samples", r.samples, "multisample antialiasing samples (1-4; perspective and front views; every edge is antialiased in the shaders already, so more only costs time)")->capture_default_str();
+  cmd->add_option("--samples", r.samples, "multisample antialiasing samples (1-4; perspective and front views; every edge is antialiased in the shaders already, so more only costs time)")->capture_default_str()->check(CLI::Range(1, 4));
   cmd->add_flag("--no-furniture", r.no_furniture, "no time stamp, scale bar, colour bar or title");
 }
 
@@ -31,7 +50,7 @@ int main(int argc, char** argv) {
   myxo::cli::ScenarioArgs run_args, movie_args;
   myxo::cli::RenderArgs movie_render, render_render;
   std::string run_out = "out", movie_out, movie_traj, render_in, render_out;
-  bool resume = false, no_velocity = false;
+  bool resume = false, overwrite = false, no_velocity = false;
   double render_fps = 0, still = -1, ka = 0, length = 5.0, width = 0.5, k_linear = 1e-2;
   int particles = 10;
 
@@ -39,6 +58,7 @@ int main(int argc, char** argv) {
   add_scenario_args(run, run_args);
   run->add_option("--out", run_out, "output directory")->capture_default_str();
   run->add_flag("--resume", resume, "continue an interrupted run from its trajectory's last checkpoint");
+  run->add_flag("--overwrite", overwrite, "run again in a folder holding a finished (complete or failed) run");
   run->add_flag("--no-velocity", no_velocity, "do not store particle velocities (smaller file; no speed colouring)");
 
   auto* movie = app.add_subcommand("movie", "simulate and render in one pass to a movie (.mp4, .avi or png%05d)");
@@ -51,8 +71,10 @@ int main(int argc, char** argv) {
   render->add_option("trajectory", render_in, "H5MD trajectory written by myxo")->required()->check(CLI::ExistingFile);
   add_render_args(render, render_render);
   render->add_option("--out", render_out, "movie file, or PNG with --frame")->required();
-  render->add_option("--fps", render_fps, "frames per second (default: the stored scenario's)");
-  render->add_option("--frame", still, "render the frame nearest this simulated time (min) to a PNG still");
+  render->add_option("--fps", render_fps, "frames per second (default: the stored scenario's)")
+      ->check(real_in(0, 120, true, "> 0 and <= 120"));
+  render->add_option("--frame", still, "render the frame nearest this simulated time (min) to a PNG still")
+      ->check(real_in(0, HUGE_VAL, false, "a finite number >= 0 (min)"));
 
   auto* keys = app.add_subcommand("keys", "every scenario key: unit, default, allowed range, thesis section, owner (Markdown)");
 
@@ -124,12 +146,12 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
+  } catch (const CLI::ParseError& e) {  // one line: "myxo: --fps: ... (see --help)"
+    std::fprintf(stderr, "myxo: %s (see --help)\n", e.what());
     return 2;
   }
   try {
-    if (*run) return myxo::cli::cmd_run(run_args, run_out, resume, no_velocity);
+    if (*run) return myxo::cli::cmd_run(run_args, run_out, resume, overwrite, no_velocity);
     if (*movie) return myxo::cli::cmd_movie(movie_args, movie_render, movie_out, movie_traj);
     if (*render) return myxo::cli::cmd_render(render_in, render_render, render_out, render_fps, still);
     if (*cal) return myxo::cli::cmd_calibrate(ka, particles, length, width, k_linear);

@@ -11,11 +11,16 @@
 namespace myxo::cli {
 
 namespace {
-std::atomic<bool> g_interrupted{false};
-void on_signal(int) { g_interrupted = true; }
+std::atomic<int> g_signal{0};  // the first signal received, 0 for none
+void on_signal(int sig) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, sig);
+}
 }  // namespace
 
-bool interrupted() { return g_interrupted; }
+bool interrupted() { return g_signal != 0; }
+
+int interrupt_exit_code() { return 128 + (g_signal != 0 ? g_signal.load() : SIGINT); }
 
 void install_interrupt_handler() {
   std::signal(SIGINT, on_signal);

@@ -21,5 +21,7 @@ class Progress {
 // Set by SIGINT/SIGTERM; long loops check it and stop cleanly.
 bool interrupted();
 void install_interrupt_handler();
+// The exit code after the signal: 128 + its number (130 for SIGINT, 143 for SIGTERM).
+int interrupt_exit_code();
 
 }  // namespace myxo::cli
