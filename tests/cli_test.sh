@@ -4,17 +4,35 @@
 set -u
 myxo=$1
 dir=$2
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$dir" && mkdir -p "$dir"
-fails=0
+fails=0 checks=0
 expect() {  # expect CODE PATTERN -- command...
   local code=$1 pattern=$2; shift 3
   local out rc
+  checks=$((checks + 1))
   out=$("$@" 2>&1); rc=$?
   if [ "$rc" -ne "$code" ] || ! grep -q -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> exit $rc (want $code), output: $out"; fails=$((fails + 1))
+    echo "FAIL: $* -> exit $rc (want $code), output: ${out:0:400}"; fails=$((fails + 1))
   else
     echo "ok: $* -> exit $rc"
   fi
+}
+expect_line() {  # expect_line CODE PATTERN -- command...: also exactly one line of output
+  local code=$1 pattern=$2; shift 3
+  local out rc
+  checks=$((checks + 1))
+  out=$(timeout -k 2 "${MYXO_CLI_TIMEOUT:-60}" "$@" 2>&1); rc=$?
+  if [ "$rc" -ne "$code" ] || ! grep -q -- "$pattern" <<<"$out" || [ "$(wc -l <<<"$out")" -ne 1 ] || [ "${#out}" -gt 600 ]; then
+    echo "FAIL: $* -> exit $rc (want $code, one line), output: ${out:0:400}"; fails=$((fails + 1))
+  else
+    echo "ok: $* -> exit $rc, one line"
+  fi
+}
+check() {  # check DESCRIPTION -- command...: the command succeeds
+  local what=$1; shift 2
+  checks=$((checks + 1))
+  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
 }
 printf '[cell]\nspeed = -1\n' > "$dir/range.toml"
 printf '[cell]\nsped = 4\n' > "$dir/unknown.toml"
@@ -39,7 +57,7 @@ unstable=(run demo --threads 1 --set init.cells=20 --set cell.particles=2 --set 
           --set cell.k_linear=1e-5 --set cell.k_contact=10 --set solver.min_step=1e-3
           --set output.frame_interval=0.01 --set output.duration=1 --out "$dir/unstable")
 expect 1 "^myxo: error: unstable at t = .* s: cell .*step collapsed.*largest force on it: " -- "$myxo" "${unstable[@]}"
-[ "$("$myxo" "${unstable[@]}" 2>&1 | wc -l)" -eq 1 ] &&
+[ "$("$myxo" "${unstable[@]}" --overwrite 2>&1 | wc -l)" -eq 1 ] &&
   grep -q '"status": "failed"' "$dir/unstable/summary.json" && grep -q '"error": "unstable at t = ' "$dir/unstable/summary.json" ||
   { echo "FAIL: unstable run: not one line, or summary not \"failed\" with the error"; fails=$((fails + 1)); }
 expect 0 "frames analysed" -- "$myxo" analyze "$dir/unstable/trajectory.h5" --no-plots --out "$dir/unstable/analysis"
@@ -62,5 +80,77 @@ expect 2 "give a scenario" -- "$myxo" precision --out "$dir/prec-bad"
 rm -f "$dir/prec/precision.png"
 expect 0 "wrote" -- "$myxo" precision --replot "$dir/prec"
 [ -s "$dir/prec/precision.png" ] || { echo "FAIL: replot wrote no PNG"; fails=$((fails + 1)); }
-echo "cli: $((23 - fails)) passed, $fails failed"
+
+# ---- Reliability (issue 15)
+# Malformed scenarios (tests/data/bad): exit 2 with one line naming the file.
+for f in "$here"/data/bad/*.toml; do
+  expect_line 2 "$(basename "$f")" -- "$myxo" run "$f" --out "$dir/bad-out"
+done
+[ ! -e "$dir/bad-out/trajectory.h5" ] || { echo "FAIL: a bad scenario wrote a trajectory"; fails=$((fails + 1)); }
+# Not a regular file: a directory, devices, a FIFO (would block forever), an endless device.
+mkfifo "$dir/fifo.toml"
+for f in "$dir" /dev/null /dev/zero /dev/urandom "$dir/fifo.toml"; do
+  expect_line 2 "$f: .*\(directory\|not a regular file\)" -- "$myxo" run "$f" --out "$dir/bad-out"
+done
+# init.file: the same checks (a FIFO, /dev/zero), and CSV problems.
+printf '[init]\nkind = "csv"\nfile = "fifo.toml"\n[cell]\nparticles = 2\n' > "$dir/init-fifo.toml"
+expect_line 2 "fifo.toml: is not a regular file" -- "$myxo" run "$dir/init-fifo.toml" --out "$dir/bad-out"
+csv_scen() {  # csv_scen NAME CSVTEXT: a scenario NAME.toml starting from NAME.csv (2 cells of 3 particles)
+  printf '%b' "$2" > "$dir/$1.csv"
+  printf '[init]\nkind = "csv"\nfile = "%s.csv"\ncells = 2\n[cell]\nparticles = 3\n[domain]\nside = 20\n[output]\nduration = 0.05\nframe_interval = 0.05\n' "$1" > "$dir/$1.toml"
+}
+rows='0,0,1,1,1\n0,1,1.5,1,1\n0,2,2,1,1\n1,0,5,5,-1\n1,1,5.5,5,-1\n1,2,6,5,-1\n'
+csv_scen bom "\xEF\xBB\xBFcell,particle,x_um,y_um,direction\n$rows"
+expect 0 "wrote" -- "$myxo" run "$dir/bom.toml" --out "$dir/bom"
+csv_scen far "cell,particle,x_um,y_um,direction\n${rows/5.5,5/1e6,5}"
+expect_line 2 "far.csv:6: position (1000000, 5) um is far outside the periodic box; allowed: -200 .. 220 um" -- "$myxo" run "$dir/far.toml" --out "$dir/far"
+csv_scen wide "cell,particle,x_um,y_um,direction\n0,0,$(head -c 10000000 /dev/zero | tr '\0' 7)x,1,1\n"
+expect_line 2 "wide.csv:2: x_um must be a finite number, got '7777.*\.\.\.'" -- "$myxo" run "$dir/wide.toml" --out "$dir/wide"
+# Limits of the render options: exit 2, one line.
+expect_line 2 "fps" -- "$myxo" render "$dir/run/trajectory.h5" --fps -1 --out "$dir/r.mp4"
+expect_line 2 "fps" -- "$myxo" render "$dir/run/trajectory.h5" --fps nan --out "$dir/r.mp4"
+expect_line 2 "samples" -- "$myxo" render "$dir/run/trajectory.h5" --samples 99 --out "$dir/r.mp4"
+expect_line 2 "frame" -- "$myxo" render "$dir/run/trajectory.h5" --frame nan --out "$dir/r.png"
+expect_line 2 "frame" -- "$myxo" render "$dir/run/trajectory.h5" --frame -1 --out "$dir/r.png"
+# A folder holding a finished run is not overwritten without --overwrite; a refused --resume writes nothing.
+small=(run demo --set output.duration=0.2 --set init.cells=8 --out "$dir/run")
+cp "$dir/run/scenario.toml" "$dir/scenario.before"
+expect_line 2 "$dir/run: holds a finished run (summary.json: complete).*--overwrite" -- "$myxo" "${small[@]}"
+expect_line 2 "different scenario" -- "$myxo" "${small[@]}" --set init.cells=9 --resume
+check "a refused --resume keeps scenario.toml" -- cmp -s "$dir/run/scenario.toml" "$dir/scenario.before"
+expect 0 "wrote" -- "$myxo" "${small[@]}" --overwrite
+expect_line 2 "finished run (summary.json: failed)" -- "$myxo" "${unstable[@]}"
+# One run per folder: a second run fails at once (exit 2) and leaves the first's files alone;
+# SIGTERM exits 143 with summary "interrupted"; a killed run's folder resumes (the lock dies with it).
+long=(run demo --threads 1 --set output.frame_interval=0.2 --set output.duration=1000 --out "$dir/long")
+frames_now() { grep -o '"frames": [0-9]*' "$dir/long/summary.json" 2>/dev/null | grep -o '[0-9]*$' || echo 0; }
+wait_frames() {  # wait_frames N: until the long run's summary counts N more frames than when asked
+  local base n
+  base=$(frames_now)
+  for _ in $(seq 600); do
+    n=$(frames_now)
+    [ "${n:-0}" -ge $((base + $1)) ] && return 0
+    sleep 0.05
+  done
+  return 1
+}
+"$myxo" "${long[@]}" > "$dir/long1.log" 2>&1 & pid=$!
+wait_frames 3
+expect_line 2 "$dir/long: another myxo run holds this folder" -- "$myxo" "${long[@]}"
+sleep 1.5
+expect_line 2 "another myxo run holds this folder" -- "$myxo" "${long[@]}" --resume
+expect_line 2 "another myxo run holds this folder" -- "$myxo" movie demo --set output.duration=0.1 --out "$dir/m.mp4" --trajectory "$dir/long/trajectory.h5"
+kill -TERM "$pid"; wait "$pid"; rc=$?
+check "SIGTERM exits 143 (got $rc)" -- [ "$rc" -eq 143 ]
+check "an interrupted run's summary says interrupted" -- grep -q '"status": "interrupted"' "$dir/long/summary.json"
+expect 0 "wrote" -- "$myxo" render "$dir/long/trajectory.h5" --frame 0.2 --out "$dir/long.png"
+"$myxo" "${long[@]}" --resume > "$dir/long2.log" 2>&1 & pid=$!
+wait_frames 3
+kill -KILL "$pid"; wait "$pid" 2>/dev/null
+"$myxo" "${long[@]}" --resume > "$dir/long3.log" 2>&1 & pid=$!
+wait_frames 3  # a frame of this process: its signal handler is installed (a background job ignores SIGINT before)
+kill -INT "$pid"; wait "$pid"; rc=$?
+check "a killed run resumes, SIGINT exits 130 (got $rc)" -- [ "$rc" -eq 130 ]
+expect 0 "wrote" -- "$myxo" render "$dir/long/trajectory.h5" --frame 2 --out "$dir/long.png"
+echo "cli: $((checks - fails)) passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -1,5 +1,8 @@
 // The pipeline end to end: scenario -> run -> trajectory; resume; file initial configurations.
 #include <doctest/doctest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -10,6 +13,7 @@
 #include "myxo/analyze.hpp"
 #include "myxo/h5md.hpp"
 #include "myxo/pipeline.hpp"
+#include "myxo/run_lock.hpp"
 
 using namespace myxo;
 namespace fs = std::filesystem;
@@ -231,4 +235,94 @@ TEST_CASE("wall_s_per_simulated_min after a resume: this invocation's wall time 
   CHECK(wall == doctest::Approx(r.stats.wall_seconds));
   // 15 simulated s in this invocation, not the run's 30.
   CHECK(t["wall_s_per_simulated_min"].get<double>() == doctest::Approx(wall / (15.0 / 60)));
+}
+
+// ---------------------------------------------------------------- reliability (issue 15)
+
+TEST_CASE("run lock: one holder per folder, also across processes; the kernel drops a killed holder's") {
+  const fs::path dir = scratch("lock");
+  {
+    const RunLock a(dir.string());
+    CHECK_THROWS_WITH_AS(RunLock(dir.string()), doctest::Contains("another myxo run holds this folder"), RunLocked);
+  }
+  CHECK_NOTHROW(RunLock(dir.string()));  // released with the holder
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {  // holds the lock until killed
+    try {
+      const RunLock held(dir.string());
+      if (::write(ready[1], "x", 1) != 1) ::_exit(2);
+      for (;;) ::pause();
+    } catch (...) {
+      ::_exit(3);
+    }
+  }
+  char c = 0;
+  REQUIRE(::read(ready[0], &c, 1) == 1);
+  CHECK_THROWS_AS(RunLock(dir.string()), RunLocked);
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ::close(ready[0]);
+  ::close(ready[1]);
+  CHECK_NOTHROW(RunLock(dir.string()));
+}
+
+TEST_CASE("RunOptions::stop: the summary says interrupted, and the run resumes to complete") {
+  const fs::path dir = scratch("stop");
+  const Scenario s = small();
+  RunOptions o;
+  o.trajectory = (dir / "t.h5").string();
+  o.summary = (dir / "summary.json").string();
+  int asked = 0;
+  o.stop = [&] { return ++asked == 2; };
+  const RunResult r = run_scenario(s, o);
+  CHECK(r.interrupted);
+  CHECK(r.frames == 2);
+  CHECK(run_status(dir.string()) == "interrupted");
+  o.stop = nullptr;
+  o.resume = true;
+  const RunResult r2 = run_scenario(s, o);
+  CHECK_FALSE(r2.interrupted);
+  CHECK(r2.resumed);
+  CHECK(run_status(dir.string()) == "complete");
+}
+
+TEST_CASE("a refused resume writes nothing: scenario.toml keeps the run's scenario") {
+  const fs::path dir = scratch("refused");
+  Scenario s = small();
+  RunOptions o;
+  o.trajectory = (dir / "t.h5").string();
+  o.scenario_copy = (dir / "scenario.toml").string();
+  run_scenario(s, o);
+  auto copy = [&] {
+    std::ifstream in(o.scenario_copy);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string before = copy();
+  CHECK(before.find("seed = 3") != std::string::npos);
+  apply_override(s, "cell.speed=5");
+  o.resume = true;
+  CHECK_THROWS_WITH_AS(run_scenario(s, o), doctest::Contains("different scenario"), ScenarioError);
+  CHECK(copy() == before);
+}
+
+TEST_CASE("CSV positions far outside a periodic box are an error naming the file and line") {
+  const fs::path dir = scratch("far");
+  {
+    std::ofstream csv(dir / "cells.csv");
+    csv << "cell,particle,x_um,y_um,direction\n0,0,1,1,1\n0,1,1000000,1,1\n";
+  }
+  const std::string text = "[cell]\nparticles = 2\n[domain]\nside = 15\n[init]\nkind = \"csv\"\ncells = 1\nfile = \"" +
+                           (dir / "cells.csv").string() + "\"\n";
+  const Scenario s = parse_scenario(text, (dir / "far.toml").string());
+  CHECK_THROWS_WITH_AS(initial_population(s, s.model),
+                       doctest::Contains("cells.csv:3: position (1000000, 1) um is far outside the periodic box; "
+                                         "allowed: -150 .. 165 um"),
+                       ScenarioError);
+  Scenario open = s;
+  apply_override(open, "domain.kind=open");  // an open plane has no box to be far from
+  CHECK(initial_population(open, open.model).cells() == 1);
 }
