@@ -19,19 +19,6 @@ void add_limits(const ForceContext& ctx, int first, int last, double k, double r
   }
 }
 
-template <int D>
-double limit_energy(const ForceContext& ctx, int first, int last, double k, double reach) {
-  const int N = ctx.pop.N;
-  double e = 0;
-  for (int c = first; c < last; ++c)
-    for (int i = 0; i + 2 < N; ++i) {
-      const int a = c * N + i;
-      const double len = (at<D>(ctx.r, a) - at<D>(ctx.r, a + 2)).norm();
-      if (len >= reach || len <= 0) continue;  // as add()
-      e += 0.5 * k * (reach - len) * (reach - len);
-    }
-  return e;
-}
 }  // namespace
 
 void BendingLimiter::add(const ForceContext& ctx, int first, int last, Positions& F) const {
@@ -39,7 +26,11 @@ void BendingLimiter::add(const ForceContext& ctx, int first, int last, Positions
 }
 
 std::optional<double> BendingLimiter::energy(const ForceContext& ctx, int first, int last) const {
-  return with_dim(ctx.r.cols(), [&](auto D) { return limit_energy<D.value>(ctx, first, last, k_, reach_); });
+  return with_dim(ctx.r.cols(), [&](auto D) {
+    return sum_over_pairs<D.value>(ctx, first, last, 2, [&](double len) {
+      return len >= reach_ || len <= 0 ? 0.0 : 0.5 * k_ * (reach_ - len) * (reach_ - len);  // as add()
+    });
+  });
 }
 
 double limiter_reach(double W, double l0) { return l0 < W * (1 - 1e-9) ? l0 : W; }

@@ -52,18 +52,6 @@ void add_springs(const ForceContext& ctx, int first, int last, double k, double 
         push_zero_length<D>(ctx.r, c * N, N, i, k * l0, F);
 }
 
-template <int D>
-double spring_energy(const ForceContext& ctx, int first, int last, double k, double l0) {
-  const int N = ctx.pop.N;
-  double e = 0;
-  for (int c = first; c < last; ++c)
-    for (int i = 0; i + 1 < N; ++i) {
-      const int a = c * N + i;
-      const double stretch = (at<D>(ctx.r, a + 1) - at<D>(ctx.r, a)).norm() - l0;
-      e += 0.5 * k * stretch * stretch;
-    }
-  return e;
-}
 }  // namespace
 
 void LinearSpring::add(const ForceContext& ctx, int first, int last, Positions& F) const {
@@ -71,7 +59,12 @@ void LinearSpring::add(const ForceContext& ctx, int first, int last, Positions& 
 }
 
 std::optional<double> LinearSpring::energy(const ForceContext& ctx, int first, int last) const {
-  return with_dim(ctx.r.cols(), [&](auto D) { return spring_energy<D.value>(ctx, first, last, k_, l0_); });
+  return with_dim(ctx.r.cols(), [&](auto D) {
+    return sum_over_pairs<D.value>(ctx, first, last, 1, [&](double len) {
+      const double stretch = len - l0_;
+      return 0.5 * k_ * stretch * stretch;
+    });
+  });
 }
 
 namespace {

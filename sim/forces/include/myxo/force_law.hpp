@@ -61,6 +61,20 @@ class ForceTerm {
   virtual double reach() const { return 0; }
 };
 
+// sum over cells [first, last) and particles i of f(|r_{i+gap} - r_i|), in a fixed order: the
+// energy of a law between particles `gap` apart in a cell (springs: 1, the limiter: 2).
+template <int D, class Fn>
+double sum_over_pairs(const ForceContext& ctx, int first, int last, int gap, Fn&& f) {
+  const int N = ctx.pop.N;
+  double e = 0;
+  for (int c = first; c < last; ++c)
+    for (int i = 0; i + gap < N; ++i) {
+      const int a = c * N + i;
+      e += f((at<D>(ctx.r, a + gap) - at<D>(ctx.r, a)).norm());
+    }
+  return e;
+}
+
 // A key's problem found by a law's conversion: the reader adds the file and the allowed text.
 struct KeyError : std::runtime_error {
   KeyError(std::string key_, const std::string& problem) : std::runtime_error(problem), key(std::move(key_)) {}
