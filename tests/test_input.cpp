@@ -14,6 +14,8 @@
 #include "support/test_support.hpp"
 
 using namespace myxo;
+using myxo::test::contains;
+using myxo::test::error_of;
 
 namespace {
 
@@ -27,17 +29,6 @@ std::string write(const Scratch& tmp, const std::string& name, const std::string
   return p;
 }
 
-template <class F>
-std::string error_of(F&& fn) {
-  try {
-    fn();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 std::string repeated(const std::string& unit, int n, const std::string& sep) {
   std::string s;

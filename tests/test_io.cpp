@@ -20,6 +20,8 @@
 #include "myxo/h5md.hpp"
 
 using namespace myxo;
+using myxo::test::contains;
+using myxo::test::error_of;
 namespace fs = std::filesystem;
 
 namespace {
@@ -115,16 +117,6 @@ void check_same(const Checkpoint& a, const Checkpoint& b) {
   CHECK(bit_equal(a.T_R, b.T_R));
 }
 
-std::string error_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 const double zero = 0.0;
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -32,6 +33,19 @@ inline ModelParams single_cell(double k_a, EngineKind engine) {
   m.reversal.enabled = false;
   return m;
 }
+
+// The message of what fn() throws, or "<no exception>".
+template <class F>
+std::string error_of(F&& fn) {
+  try {
+    fn();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "<no exception>";
+}
+
+inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // A fresh per-process scratch directory named after `prefix`, removed when it goes out of scope.
 struct Scratch {
