@@ -26,7 +26,6 @@ constexpr double um = 1e-6;
 // The population with a z column of the given heights (one per particle, or z0 for all).
 Population lift(const Population& p2, double z0, Rng* jitter = nullptr, double dz = 0) {
   Population p3 = p2;
-  p3.dim = 3;
   p3.r.resize(p2.r.rows(), 3);
   for (Eigen::Index i = 0; i < p2.r.rows(); ++i) {
     p3.r(i, 0) = p2.r(i, 0);
@@ -225,7 +224,7 @@ TEST_CASE("a 3D population runs 1 s with dopri5 and rosenbrock, and its frames r
     CHECK(g.position == f.position);
     CHECK(g.velocity == f.velocity);
     const Population back = init::from_frame(g);
-    CHECK(back.dim == 3);
+    CHECK(back.dim() == 3);
     CHECK(back.r == sim.population().r);
   }
   std::filesystem::remove(path);

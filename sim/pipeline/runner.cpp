@@ -21,7 +21,7 @@ TrajectoryMeta make_meta(const Scenario& s, const ModelParams& m, const Populati
   TrajectoryMeta meta;
   meta.cells = pop.cells();
   meta.N = m.cell.N;
-  meta.dims = pop.dim;
+  meta.dims = pop.dim();
   meta.periodic = m.domain.periodic;
   if (meta.periodic) meta.box[0] = meta.box[1] = m.domain.side;
   if (meta.periodic && meta.dims == 3) meta.box[2] = m.domain.side;  // as Simulation::frame (docs/FORMAT.md)

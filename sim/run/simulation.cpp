@@ -18,7 +18,6 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
   if (lateral_restriction_law().needed(params_)) restriction_ = std::make_unique<LateralRestriction>(params_.restriction);
   if (pop_.r.cols() != 2 && pop_.r.cols() != 3)
     throw std::invalid_argument("initial population has " + std::to_string(pop_.r.cols()) + " columns, not 2 or 3");
-  pop_.dim = static_cast<int>(pop_.r.cols());
   if (pop_.N != params.cell.N)
     throw std::invalid_argument("initial population has " + std::to_string(pop_.N) +
                                 " particles per cell, the model " + std::to_string(params.cell.N));

@@ -37,13 +37,13 @@ inline decltype(auto) with_dim(Eigen::Index dim, Fn&& fn) {
 
 struct Population {
   int N = 10;                        // particles per cell
-  int dim = 2;                       // D: 2, or 3 (Chapter 6)
   Positions r;                       // (cells*N) x D, m
   std::vector<int> ke;               // engine direction per cell: +1 (particle 0 leads) or -1
   std::vector<double> t_last_reversal;  // s
   std::vector<double> T_R;              // current reversal interval per cell, s (inf: never)
   std::vector<uint8_t> restricted;      // per particle: lateral restriction on (Chapter 3); empty: none
 
+  int dim() const { return static_cast<int>(r.cols()); }  // D: 2, or 3 (Chapter 6)
   int cells() const { return static_cast<int>(ke.size()); }
   int particles() const { return static_cast<int>(r.rows()); }
   int row(int cell, int i) const { return cell * N + i; }
@@ -53,7 +53,6 @@ struct Population {
 
   void resize(int cells, int n, int d = 2) {
     N = n;
-    dim = d;
     r.setZero(static_cast<Eigen::Index>(cells) * n, d);
     ke.assign(cells, 1);
     t_last_reversal.assign(cells, 0.0);
