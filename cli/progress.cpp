@@ -2,29 +2,34 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <csignal>
 #include <cstdio>
 
+#include "myxo/pipeline.hpp"
 #include "myxo/units.hpp"
 
 namespace myxo::cli {
 
 namespace {
-std::atomic<int> g_signal{0};  // the first signal received, 0 for none
-void on_signal(int sig) {
-  int none = 0;
-  g_signal.compare_exchange_strong(none, sig);
-}
+// The first SIGINT/SIGTERM asks every run to stop at its next step (myxo::request_stop, a
+// lock-free atomic); the handler then resets itself, so that a second one ends the process at once.
+void on_signal(int sig) { request_stop(sig); }
 }  // namespace
 
-bool interrupted() { return g_signal != 0; }
+bool interrupted() { return stop_requested() != 0; }
 
-int interrupt_exit_code() { return 128 + (g_signal != 0 ? g_signal.load() : SIGINT); }
+int interrupt_exit_code() {
+  const int sig = stop_requested();
+  return 128 + (sig > 0 ? sig : SIGINT);
+}
 
 void install_interrupt_handler() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART | SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 Progress::Progress(double t_end_s, std::string label)

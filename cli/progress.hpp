@@ -18,7 +18,8 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-// Set by SIGINT/SIGTERM; long loops check it and stop cleanly.
+// Set by SIGINT/SIGTERM (myxo::stop_requested); runs stop at their next step, long loops check it.
+// A second signal ends the process at once (the handler resets itself).
 bool interrupted();
 void install_interrupt_handler();
 // The exit code after the signal: 128 + its number (130 for SIGINT, 143 for SIGTERM).

@@ -1,8 +1,14 @@
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
@@ -64,17 +70,45 @@ nlohmann::json params_json(const ModelParams& m) {
   };
 }
 
+std::atomic<int> g_stop{0};
+static_assert(std::atomic<int>::is_always_lock_free, "request_stop must be async-signal-safe");
+
+[[noreturn]] void cannot_write(const std::string& path, int err) {
+  throw std::runtime_error(path + ": cannot write (" + std::error_code(err, std::generic_category()).message() + ")");
+}
+
+// `text` and a newline into path + ".tmp", every write and the close checked, then renamed over
+// `path` (atomic: a reader never sees half a summary). On failure the temporary file is removed.
 void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text << "\n";
-    if (!out) throw std::runtime_error(path + ": cannot write");
+  const std::string tmp = path + ".tmp", all = text + "\n";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) cannot_write(path, errno);
+  for (size_t done = 0; done < all.size();) {
+    const ssize_t w = ::write(fd, all.data() + done, all.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int err = w < 0 ? errno : EIO;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      cannot_write(path, err);
+    }
+    done += static_cast<size_t>(w);
   }
-  std::filesystem::rename(tmp, path);  // atomic: a reader never sees half a summary
+  if (::close(fd) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    cannot_write(path, err);
+  }
 }
 
 }  // namespace
+
+void request_stop(int signal) {
+  int none = 0;
+  g_stop.compare_exchange_strong(none, signal != 0 ? signal : -1);
+}
+
+int stop_requested() { return g_stop.load(); }
 
 std::string summary_json(const Scenario& s, const ModelParams& m, const RunResult& r,
                          const std::vector<std::string>& force_terms, const std::string& status,
@@ -110,6 +144,46 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   long next_frame = 0;
   int64_t step_base = 0;  // accepted steps before a resume
 
+  // A write failed: close the trajectory (its flushed frames stay readable), say "error" in the
+  // summary if the disk allows, and throw one line saying what was and was not written.
+  auto write_failed = [&](const std::exception& e) {
+    std::string msg = e.what();
+    try {
+      if (writer) writer->close();
+    } catch (const std::exception&) {  // nothing more to flush; keep the first error
+    }
+    if (sim) {
+      result.stats = sim->stats();
+      result.simulated = sim->time();
+    }
+    if (!opt.summary.empty()) {
+      try {
+        write_text(opt.summary, summary_json(s, m, result, sim ? sim->force_terms() : std::vector<std::string>{},
+                                             "error", msg));
+        msg += "; " + opt.summary + " says \"error\"" + (writer ? " (written after the trajectory was closed)" : "");
+      } catch (const std::exception& e2) {
+        msg += "; " + opt.summary + " could not be written either (" + e2.what() + ")";
+      }
+    }
+    throw std::runtime_error(msg);
+  };
+  auto stop = [&] { return opt.stop ? opt.stop() : stop_requested() != 0; };
+  auto interrupt = [&] {
+    result.interrupted = true;
+    try {
+      if (writer) writer->close();
+      if (!opt.summary.empty())
+        write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), "interrupted"));
+    } catch (const std::exception& e) {
+      write_failed(e);
+    }
+    if (!opt.stop)
+      throw RunInterrupted("interrupted by signal " + std::to_string(stop_requested()) +
+                           (opt.trajectory.empty() ? std::string() : "; " + opt.trajectory + " holds every finished frame"));
+  };
+
+  if (!opt.stop && stop_requested() != 0)  // a sweep's next run after a signal: nothing to start
+    throw RunInterrupted("interrupted by signal " + std::to_string(stop_requested()) + " before the run started");
   if (opt.resume && !opt.trajectory.empty() && std::filesystem::exists(opt.trajectory)) {
     ResumeState rs;
     Population pop;
@@ -130,18 +204,30 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     }
     sim = std::make_unique<Simulation>(m, std::move(pop), s.seed, s.threads);
     sim->restore(rs);
-    writer = std::make_unique<TrajectoryWriter>(
-        TrajectoryWriter::append(opt.trajectory, rs.time, make_meta(s, m, sim->population(), pjson)));
+    try {
+      writer = std::make_unique<TrajectoryWriter>(
+          TrajectoryWriter::append(opt.trajectory, rs.time, make_meta(s, m, sim->population(), pjson)));
+    } catch (const std::exception& e) {
+      write_failed(e);
+    }
     next_frame = ck_frame + 1;
     result.resumed = true;
     result.started = result.simulated = rs.time;
   } else {
     sim = std::make_unique<Simulation>(m, initial_population(s, m), s.seed, s.threads);
-    if (!opt.trajectory.empty())
-      writer = std::make_unique<TrajectoryWriter>(opt.trajectory, make_meta(s, m, sim->population(), pjson));
+    try {
+      if (!opt.trajectory.empty())
+        writer = std::make_unique<TrajectoryWriter>(opt.trajectory, make_meta(s, m, sim->population(), pjson));
+    } catch (const std::exception& e) {
+      write_failed(e);
+    }
   }
 
-  if (!opt.scenario_copy.empty()) write_text(opt.scenario_copy, s.resolved_toml);  // after the resume checks
+  try {
+    if (!opt.scenario_copy.empty()) write_text(opt.scenario_copy, s.resolved_toml);  // after the resume checks
+  } catch (const std::exception& e) {
+    write_failed(e);
+  }
   const long last = static_cast<long>(std::floor(duration / interval + 1e-9));
   auto frame_time = [&](long k) { return k > last ? duration : k * interval; };
   const long total = last + (frame_time(last) < duration - 1e-9 ? 1 : 0);
@@ -153,7 +239,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
   for (long k = next_frame; k <= total; ++k) {
     const double t = frame_time(k);
     try {
-      sim->advance_to(t);
+      if (!sim->advance_to(t, {}, stop)) {  // a signal: the partial interval is dropped
+        interrupt();
+        break;
+      }
     } catch (const IntegrationError& e) {
       // Unstable: every finished frame is in the file already (flushed with its checkpoint);
       // close it, say "failed" in the summary with the message, and let the error go on.
@@ -172,21 +261,23 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
     if (tracker) f.cluster = tracker->next(f, cluster_options);
     result.stats = sim->stats();
     steps_at_frame = step_base + result.stats.accepted;
-    if (writer) {
-      ResumeState rs = sim->resume_state();
-      const Checkpoint ck{rs.time, steps_at_frame, rs.next_step, rs.rng_state, std::move(rs.t_last_reversal),
-                          std::move(rs.T_R)};
-      writer->write(f, steps_at_frame, &ck);
-    }
-    ++result.frames;
-    result.simulated = sim->time();
-    if (!opt.summary.empty())
-      write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), k == total ? "complete" : "running"));
-    if (opt.on_frame) opt.on_frame(f, *sim);
-    if (k < total && opt.stop && opt.stop()) {
+    try {
+      if (writer) {
+        ResumeState rs = sim->resume_state();
+        const Checkpoint ck{rs.time, steps_at_frame, rs.next_step, rs.rng_state, std::move(rs.t_last_reversal),
+                            std::move(rs.T_R)};
+        writer->write(f, steps_at_frame, &ck);
+      }
+      ++result.frames;
+      result.simulated = sim->time();
       if (!opt.summary.empty())
-        write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), "interrupted"));
-      result.interrupted = true;
+        write_text(opt.summary, summary_json(s, m, result, sim->force_terms(), k == total ? "complete" : "running"));
+    } catch (const std::exception& e) {
+      write_failed(e);
+    }
+    if (opt.on_frame) opt.on_frame(f, *sim);
+    if (k < total && stop()) {
+      interrupt();
       break;
     }
   }

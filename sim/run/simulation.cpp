@@ -26,7 +26,8 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
   if (restriction_) update_restriction();
 }
 
-void Simulation::advance_to(double t_end, const std::function<void(double)>& progress) {
+bool Simulation::advance_to(double t_end, const std::function<void(double)>& progress,
+                            const std::function<bool()>& stop) {
   omp_set_num_threads(threads_);
   // Wall time without the hook's, counted also when the run stops with an IntegrationError.
   struct WallClock {
@@ -42,6 +43,7 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
   const double limit = 0.25 * params_.cell.W * (1 + 1e-9);  // rounding margin: a free cell moves exactly W/4 in a maximum step
   // Stop exactly on t_end; a remainder below 1e-9 of a step is not worth a step.
   while (t_end - t_ > 1e-12 * std::max(1.0, std::abs(t_end))) {
+    if (stop && stop()) return false;  // between steps: the state is that of an accepted step
     scratch_ = pop_.r;
     const double t0 = t_;
     double h = 0;
@@ -79,6 +81,7 @@ void Simulation::advance_to(double t_end, const std::function<void(double)>& pro
     if (progress) progress(t_);
   }
   t_ = std::max(t_, t_end);
+  return true;
 }
 
 namespace {

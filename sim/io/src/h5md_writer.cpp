@@ -1,4 +1,5 @@
 // TrajectoryWriter: appends frames to a myxo H5MD trajectory (layout: h5md_layout.hpp, docs/FORMAT.md).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -26,6 +27,37 @@ struct TrajectoryWriter::Impl {
   hsize_t n = 0;           // frames in the file
   double last_time = 0;    // time of frame n-1
   bool open = false;
+  hsize_t reserved = 0;    // bytes reserved around the file's end (h5::reserve), freed at close
+  hsize_t grown = 0;       // the largest growth of the file in one frame so far
+  hsize_t size = 0;        // the file's size after the last flush
+
+  // Space for the next frame, reserved before anything of it is written: a full disk stops the
+  // run here with every earlier frame readable, not in H5Fflush with a broken file. Four frames'
+  // raw bytes (all optional fields counted), twice the largest growth seen, and 128 KiB for
+  // HDF5's metadata (B-tree nodes, new chunks of the 256-row step/time/edges datasets).
+  void reserve_next(const char* what, bool creating = false) {
+    const hsize_t cells = static_cast<hsize_t>(meta.cells), N = static_cast<hsize_t>(meta.N);
+    const hsize_t raw = 8 * cells * N * 3 * 2 + 5 * cells + 8 * cells * N + 72 + 6 * 16;
+    reserved = std::max<hsize_t>({4 * raw + (hsize_t{128} << 10), 2 * grown, reserved});
+    const int err = h5::reserve(file, reserved, ctx);
+    if (err == 0) return;
+    std::ostringstream m;
+    m << "no space left on its file system for " << what << " (" << (reserved >> 10)
+      << " KiB could not be reserved: " << std::error_code(err, std::generic_category()).message() << "); ";
+    if (creating)
+      m << "nothing written, the file removed";
+    else
+      m << "the file holds " << n << " frame" << (n == 1 ? "" : "s") << ", all readable";
+    ctx.fail(m.str());
+  }
+
+  void flushed() {
+    hsize_t now = 0;
+    if (H5Fget_filesize(file.get(), &now) >= 0) {
+      if (now > size) grown = std::max(grown, now - size);
+      size = now;
+    }
+  }
 
   void close() {
     if (!open) return;
@@ -34,6 +66,7 @@ struct TrajectoryWriter::Impl {
     herr_t rc = H5Fflush(file.get(), H5F_SCOPE_GLOBAL);
     el = h5md::Elements{};
     herr_t rc2 = H5Fclose(file.release());
+    if (reserved > 0) h5::release_reserve(ctx.path, 2 * reserved);
     if (rc < 0 || rc2 < 0) ctx.fail_h5("cannot close trajectory");
   }
 
@@ -109,6 +142,7 @@ struct TrajectoryWriter::Impl {
     if (!open) ctx.fail("write() after close()");
     h5::QuietErrors quiet;
     check(f, step, ck);
+    reserve_next("the next frame");
     const hsize_t cells = static_cast<hsize_t>(meta.cells), seg = cells * static_cast<hsize_t>(meta.N - 1);
     optional_series(el.velocity, !f.velocity.empty(), h5md::kVelocity, "velocity", H5T_IEEE_F64LE,
                     H5T_NATIVE_DOUBLE, h5md::particle_frame(meta, format), "m s-1", f.time);
@@ -133,6 +167,7 @@ struct TrajectoryWriter::Impl {
     for (Series* s : all) h5::write_row(s->time, H5T_NATIVE_DOUBLE, {}, n, &f.time, ctx);
     if (ck) h5md::write_checkpoint(file.get(), *ck, meta.cells, ctx);
     h5::flush(file, ctx);
+    flushed();
     ++n;
     last_time = f.time;
   }
@@ -150,6 +185,13 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const TrajectoryMeta
   if (!overwrite && std::filesystem::exists(path, ec)) w.ctx.fail("file exists (overwrite=false)");
   h5::QuietErrors quiet;
   w.file = h5::create_file(path, overwrite, w.ctx);
+  try {
+    w.reserve_next("a new trajectory", true);
+  } catch (const std::exception&) {  // nothing but HDF5's superblock written: remove the file
+    (void)H5Fclose(w.file.release());
+    std::filesystem::remove(path, ec);
+    throw;
+  }
   const hid_t f = w.file.get();
   h5md::write_meta(f, meta, w.ctx);
   // Positions carry no `unit` attribute: MDAnalysis refuses "m" (docs/FORMAT.md); they are in m.
@@ -162,6 +204,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const TrajectoryMeta
     w.edges = h5md::edge_matrix(meta);
   }
   h5::flush(w.file, w.ctx);
+  w.flushed();
   w.open = true;
 }
 
@@ -193,7 +236,9 @@ TrajectoryWriter TrajectoryWriter::append(const std::string& path, double after_
   }
   w.n = keep;
   w.last_time = keep ? times[keep - 1] : 0.0;
+  w.reserve_next("a resumed run");
   h5::flush(w.file, w.ctx);
+  w.flushed();
   w.open = true;
   return TrajectoryWriter(std::move(impl));
 }

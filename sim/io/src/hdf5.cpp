@@ -1,12 +1,26 @@
 // The HDF5 C API wrapper of myxo_io (see hdf5.hpp).
 #include "hdf5.hpp"
 
+#include <fcntl.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
 namespace myxo::h5 {
+
+namespace {
+// No HDF5 atexit handler: after a failed H5Fclose (a write error, e.g. a full disk) HDF5 1.10's
+// shutdown dereferences the half-closed file and crashes (SIGSEGV at exit, the run's own error
+// lost). Every file myxo opens is closed by its owner before exit. Must run before any other
+// HDF5 call: a static initialiser of the library's own wrapper.
+[[maybe_unused]] const bool kNoAtexit = (H5dont_atexit(), true);
+}  // namespace
 
 QuietErrors::QuietErrors() {
   H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
@@ -27,7 +41,11 @@ std::string message() {
   return msg.empty() ? "HDF5 error" : msg;
 }
 
-void Ctx::fail(const std::string& what) const { throw std::runtime_error(path + ": " + what); }
+void Ctx::fail(const std::string& what) const {
+  std::string line = path + ": " + what;  // one line: HDF5's messages hold newlines
+  std::replace(line.begin(), line.end(), '\n', ' ');
+  throw std::runtime_error(line);
+}
 void Ctx::fail_h5(const std::string& what) const { fail(what + ": " + message()); }
 void Ctx::bad_format(const std::string& what) const {
   H5Eclear2(H5E_DEFAULT);
@@ -138,6 +156,32 @@ Id create_file(const std::string& path, bool overwrite, const Ctx& ctx) {
 }
 
 void flush(const Id& file, const Ctx& ctx) { ctx.check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "H5Fflush"); }
+
+int reserve(const Id& file, hsize_t bytes, const Ctx& ctx) {
+  hsize_t size = 0;
+  ctx.check(H5Fget_filesize(file.get(), &size), "H5Fget_filesize");
+  void* handle = nullptr;
+  ctx.check(H5Fget_vfd_handle(file.get(), H5P_DEFAULT, &handle), "H5Fget_vfd_handle");
+  const int fd = *static_cast<int*>(handle);
+  const hsize_t from = size > bytes ? size - bytes : 0;
+  int rc = 0;
+  do {
+    rc = ::fallocate(fd, FALLOC_FL_KEEP_SIZE, static_cast<off_t>(from), static_cast<off_t>(size + bytes - from));
+  } while (rc != 0 && errno == EINTR);
+  if (rc == 0) return 0;
+  if (errno != EOPNOTSUPP && errno != ENOSYS) return errno;
+  struct statvfs fs {};
+  if (::fstatvfs(fd, &fs) != 0) return 0;  // cannot tell: let HDF5 try
+  return static_cast<hsize_t>(fs.f_bavail) * fs.f_frsize < bytes ? ENOSPC : 0;
+}
+
+void release_reserve(const std::string& path, hsize_t bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  const off_t end = ::lseek(fd, 0, SEEK_END);
+  if (end >= 0) (void)::fallocate(fd, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE, end, static_cast<off_t>(bytes));
+  ::close(fd);
+}
 
 bool exists(hid_t loc, const std::string& path) {
   // H5Lexists fails if an intermediate group is missing: walk component by component.

@@ -89,6 +89,15 @@ Id open_file(const std::string& path, unsigned flags, const Ctx& ctx);
 // a killed process unreadable without h5clear.
 Id create_file(const std::string& path, bool overwrite, const Ctx& ctx);
 void flush(const Id& file, const Ctx& ctx);
+// Disk space for the next writes of an open (sec2) file: the blocks of [size - bytes, size + bytes)
+// are allocated now (fallocate FALLOC_FL_KEEP_SIZE: the file's length is unchanged), so that
+// HDF5's writes there cannot fail for want of space (a failed H5Fflush leaves the file
+// unreadable). size is H5Fget_filesize. Where fallocate is not supported, checks that the file
+// system has `bytes` free instead. Returns 0, or the errno (ENOSPC: the space is not there).
+int reserve(const Id& file, hsize_t bytes, const Ctx& ctx);
+// Frees the blocks reserved past the end of the closed file `path` (fallocate PUNCH_HOLE from its
+// length for `bytes`); best effort, errors ignored.
+void release_reserve(const std::string& path, hsize_t bytes);
 
 // Does `loc/path` exist? False (not an error) when an intermediate group is missing.
 bool exists(hid_t loc, const std::string& path);

@@ -4,6 +4,7 @@
 // to sinks (trajectory file, movie, analysis). Nothing here draws or encodes.
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "myxo/frame.hpp"
@@ -30,9 +31,24 @@ struct RunOptions {
   FrameNeeds needs;
   // Called after each frame with (frame, progress in [0,1]); may throw to abort.
   std::function<void(const Frame&, const Simulation&)> on_frame;
-  // Asked after each frame (after on_frame): true stops the run cleanly, the summary says
-  // "interrupted" and RunResult::interrupted is set (a signal handler's flag).
+  // Asked before every integrator step and after each frame (after on_frame): true stops the run
+  // cleanly at once, the summary says "interrupted" and RunResult::interrupted is set. The
+  // partial interval since the last frame is dropped: the trajectory ends with that frame and its
+  // checkpoint, and a resume continues bit for bit. Without it, stop_requested() is asked the
+  // same way, and a stop throws RunInterrupted (a caller that does not expect a partial run
+  // cannot mistake it for a finished one).
   std::function<bool()> stop;
+};
+
+// A process-wide request to stop every run at its next step: what a SIGINT/SIGTERM handler sets
+// (async-signal-safe: a lock-free atomic). The first signal number is kept.
+void request_stop(int signal);
+int stop_requested();  // the signal number, 0 when none
+
+// run_scenario stopped by stop_requested() without RunOptions::stop.
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct RunResult {
@@ -52,7 +68,10 @@ struct RunResult {
 // of a trajectory without a checkpoint or of another scenario throws ScenarioError before
 // anything is written. A run that becomes unstable closes the
 // trajectory (every finished frame readable), writes the summary with status
-// "failed" and the message under "error", and rethrows the IntegrationError.
+// "failed" and the message under "error", and rethrows the IntegrationError. A write that fails
+// (trajectory or summary, e.g. a full disk) closes the trajectory (every flushed frame readable,
+// resumable), writes the summary with status "error" if the disk allows, and throws
+// std::runtime_error: one line naming the file, and saying whether summary.json was written.
 RunResult run_scenario(const Scenario& s, const RunOptions& opt);
 
 // JSON text of the run summary: scenario, SI parameters, counts, timings; "error" when not empty.

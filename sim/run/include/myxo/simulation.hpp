@@ -53,8 +53,13 @@ class Simulation final : private OdeSystem {
   // threads <= 0: all cores. Positions are wrapped into a periodic box.
   Simulation(const ModelParams& params, Population initial, uint64_t seed, int threads = 0);
 
-  // progress (optional) is called after every accepted step with the current time.
-  void advance_to(double t_end, const std::function<void(double)>& progress = {});
+  // progress (optional) is called after every accepted step with the current time. stop
+  // (optional) is asked before every step: when it says true, advance_to returns false at once,
+  // with t < t_end and the state that of the last accepted step (a signal's stop: the caller
+  // drops this partial interval; a resume from the last frame's checkpoint continues exactly).
+  // Returns true when t_end was reached.
+  bool advance_to(double t_end, const std::function<void(double)>& progress = {},
+                  const std::function<bool()>& stop = {});
   // Drops the integrator's cached derivative so that the next step starts from
   // the state alone: a run resumed from this point continues bit for bit.
   void sync_point() { integrator_->reset(); }
