@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -165,13 +164,13 @@ int cmd_movie(const ScenarioArgs& a, const RenderArgs& ra, const std::string& ou
   opt.on_frame = [&](const Frame& f, const Simulation&) { video.write(renderer.draw(f)); };
   int code = 0;
   const RunResult r = run_with_progress(s, opt);
+  video.close();  // checked: the movie reads back with every frame, else it is removed and this throws
   if (r.interrupted) {
-    std::fprintf(stderr, "\nmyxo: interrupted; the movie holds the frames made so far\n");
+    std::fprintf(stderr, "\nmyxo: interrupted; %s holds the %d frames made so far\n", out.c_str(), video.frames());
     code = interrupt_exit_code();
   } else {
     print_stats(s, r);
   }
-  video.close();
   std::printf("wrote %s (%d frames, %.1f s at %.0f fps)\n", out.c_str(), video.frames(), video.frames() / s.output.fps,
               s.output.fps);
   return code;
@@ -312,9 +311,7 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
   if (p.plot && !output::gnuplot_available())
     throw std::invalid_argument("precision: gnuplot not found on PATH (Debian: gnuplot-nox); use --no-plot");
   fs::create_directories(out_dir);
-  {
-    std::ofstream(fs::path(out_dir) / "scenario.toml") << s.resolved_toml;
-  }
+  output::write_file_atomic((fs::path(out_dir) / "scenario.toml").string(), s.resolved_toml);
   install_interrupt_handler();
   if (!scenario_uses_seed(s) && p.seeds > 1)
     std::fprintf(stderr, "myxo precision: note: %s does not depend on the seed (no reversals, %s start): one seed\n",

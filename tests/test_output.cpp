@@ -115,3 +115,38 @@ TEST_CASE("find_gnuplot: searched on PATH only") {
   CHECK(output::find_gnuplot() == fake);
   ::setenv("PATH", saved.c_str(), 1);
 }
+
+// A fake gnuplot's first lines (shell builtins only: PATH is the scratch folder): $out is the
+// file the script's "set output" names.
+const char* const kReadOutput =
+    "#!/bin/sh\nwhile IFS= read -r line; do case \"$line\" in \"set output \"*) out=${line#set output \\\"}; "
+    "out=${out%\\\"};; esac; done < \"$1\"\n";
+
+TEST_CASE("run_gnuplot: a PNG that gnuplot leaves incomplete with exit 0 (a full disk) is an error, and removed") {
+  const test::Scratch tmp("myxo_test_output_");
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  const std::string fake = tmp("gnuplot");
+  // Writes the first 20 bytes of a PNG (signature, IHDR, no IEND) to the file the script names, exits 0.
+  std::ofstream(fake) << kReadOutput <<
+                         "printf '\\211PNG\\r\\n\\032\\n\\000\\000\\000\\015IHDR\\000\\000\\001\\000' > \"$out\"\nexit 0\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  ::setenv("PATH", tmp.dir.c_str(), 1);
+  const std::string png = tmp("plot.png");
+  const std::string script = "set terminal png\nset output " + output::gnuplot_quote(png) + "\nplot x\n";
+  std::string what;
+  try {
+    output::run_gnuplot(script, png);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  CHECK(what.rfind(png + ": gnuplot exited 0 but wrote no complete PNG (20 bytes)", 0) == 0);
+  CHECK_FALSE(fs::exists(png));
+  // The same fake, writing a whole (1x1) PNG: accepted.
+  std::ofstream(fake) << kReadOutput <<
+                         "printf '\\211PNG\\r\\n\\032\\n' > \"$out\"\n"
+                         "printf '\\000\\000\\000\\000IEND\\256\\102\\140\\202' >> \"$out\"\nexit 0\n";
+  CHECK_NOTHROW(output::run_gnuplot(script, png));
+  CHECK(fs::file_size(png) == 20);
+  ::setenv("PATH", saved.c_str(), 1);
+}

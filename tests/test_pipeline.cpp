@@ -270,24 +270,71 @@ TEST_CASE("run lock: one holder per folder, also across processes; the kernel dr
   CHECK_NOTHROW(RunLock(dir.string()));
 }
 
-TEST_CASE("RunOptions::stop: the summary says interrupted, and the run resumes to complete") {
+TEST_CASE("RunOptions::stop is asked at every step: a stop mid-interval keeps the finished frames, the resume is bit for bit") {
   const fs::path dir = scratch("stop");
   const Scenario s = small();
+  RunOptions full;
+  full.trajectory = (dir / "full.h5").string();
+  long steps = 0;
+  full.stop = [&] { return ++steps < 0; };  // counts the asks: one per step attempt, one per frame
+  const RunResult whole = run_scenario(s, full);
+  REQUIRE(whole.frames == 5);
+  REQUIRE(steps > 40);
+
   RunOptions o;
   o.trajectory = (dir / "t.h5").string();
   o.summary = (dir / "summary.json").string();
-  int asked = 0;
-  o.stop = [&] { return ++asked == 2; };
+  long asked = 0;
+  const long stop_at = steps * 5 / 8;  // in the third interval (1.25 of 2 frames' worth of asks past frame 1)
+  o.stop = [&] { return ++asked == stop_at; };
+  int frames_seen = 0;
+  o.on_frame = [&](const Frame&, const Simulation&) { ++frames_seen; };
   const RunResult r = run_scenario(s, o);
   CHECK(r.interrupted);
-  CHECK(r.frames == 2);
+  CHECK(asked == stop_at);  // stopped at the ask that said so, not at the next frame
+  CHECK(r.frames == frames_seen);
+  CHECK(r.frames >= 2);
+  CHECK(r.frames <= 4);
   CHECK(run_status(dir.string()) == "interrupted");
+  {
+    const TrajectoryReader cut(o.trajectory);
+    CHECK(cut.frames() == r.frames);
+    CHECK(cut.has_checkpoint());
+    CHECK(cut.checkpoint_frame() == r.frames - 1);
+  }
   o.stop = nullptr;
+  o.on_frame = nullptr;
   o.resume = true;
   const RunResult r2 = run_scenario(s, o);
   CHECK_FALSE(r2.interrupted);
   CHECK(r2.resumed);
   CHECK(run_status(dir.string()) == "complete");
+  const TrajectoryReader a(full.trajectory), b(o.trajectory);
+  REQUIRE(a.frames() == b.frames());
+  for (int i = 0; i < a.frames(); ++i) {
+    CAPTURE(i);
+    CHECK(same_positions(a.read(i), b.read(i)));
+  }
+}
+
+TEST_CASE("a write that fails stops the run with one line naming the file; the finished frames stay readable") {
+  const fs::path dir = scratch("write_fails");
+  const Scenario s = small();
+  RunOptions o;
+  o.trajectory = (dir / "t.h5").string();
+  o.summary = (dir / "gone" / "summary.json").string();  // its folder is missing: the first summary fails
+  std::string what;
+  try {
+    run_scenario(s, o);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  CHECK(what.find(o.summary + ": cannot write (No such file or directory)") == 0);
+  CHECK(what.find("could not be written either") != std::string::npos);  // and says so
+  CHECK(what.find('\n') == std::string::npos);
+  const TrajectoryReader t(o.trajectory);  // closed: the frame written before the failure is there
+  CHECK(t.frames() == 1);
+  CHECK(t.has_checkpoint());
 }
 
 TEST_CASE("a refused resume writes nothing: scenario.toml keeps the run's scenario") {

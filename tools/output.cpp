@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,18 @@ std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
+}
+
+// A PNG signature at the start and the IEND chunk (with its CRC) at the end.
+bool complete_png(const std::string& path) {
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  unsigned char head[8] = {}, tail[12] = {};
+  const bool ok = std::fread(head, 1, 8, f) == 8 && std::fseek(f, -12, SEEK_END) == 0 && std::fread(tail, 1, 12, f) == 12;
+  std::fclose(f);
+  return ok && std::memcmp(head, sig, 8) == 0 && std::memcmp(tail, iend, 12) == 0;
 }
 
 }  // namespace
@@ -119,6 +132,17 @@ void run_gnuplot(const std::string& script_text, const std::string& png_path) {
   const std::string cmd = shell_quote(gnuplot) + " " + shell_quote(script) + " > " + shell_quote(log) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) throw std::runtime_error("gnuplot failed (status " + std::to_string(rc) + ") on " + script + ", see " + log);
+  // gnuplot's PNG terminal does not check its writes (a full disk leaves a short file and exit
+  // status 0): the file must be a whole PNG, its signature first and the IEND chunk last.
+  std::error_code ec;
+  const auto size = fs::file_size(png_path, ec);
+  if (ec || !complete_png(png_path)) {
+    fs::remove(png_path, ec);
+    throw std::runtime_error(png_path + ": gnuplot exited 0 but wrote " +
+                             (size == static_cast<std::uintmax_t>(-1) ? std::string("no file")
+                                                                      : "no complete PNG (" + std::to_string(size) + " bytes)") +
+                             "; the file system may be full; see " + log + " (the partial file was removed)");
+  }
 }
 
 }  // namespace myxo::output

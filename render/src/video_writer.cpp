@@ -1,3 +1,9 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -5,6 +11,7 @@
 #include <mutex>
 #include <thread>
 #include <stdexcept>
+#include <system_error>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -20,6 +27,60 @@ bool ends_with(const std::string& s, const std::string& e) {
 void make_parent(const std::filesystem::path& p) {
   std::error_code ec;
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
+}
+std::string reason(int err) { return std::error_code(err, std::generic_category()).message(); }
+
+// Bytes the file system of `path` (or of its folder) can still take from this process; -1 if unknown.
+long long free_bytes(const std::string& path) {
+  struct statvfs fs {};
+  std::filesystem::path p(path);
+  if (::statvfs(path.c_str(), &fs) != 0) {
+    const std::string dir = p.has_parent_path() ? p.parent_path().string() : std::string(".");
+    if (::statvfs(dir.c_str(), &fs) != 0) return -1;
+  }
+  return static_cast<long long>(::geteuid() == 0 ? fs.f_bfree : fs.f_bavail) * static_cast<long long>(fs.f_frsize);
+}
+
+// Sends this process's stderr to /dev/null while in scope (FFmpeg logs there by itself).
+class QuietStderr {
+ public:
+  QuietStderr() : saved_(::dup(STDERR_FILENO)) {
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    if (saved_ < 0) return;
+    ::dup2(saved_, STDERR_FILENO);
+    ::close(saved_);
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_;
+};
+
+// The whole buffer into a new file at `path`, every write and the close checked.
+void write_all(const std::string& path, const std::vector<uchar>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw std::runtime_error(path + ": cannot write (" + reason(errno) + ")");
+  for (size_t done = 0; done < bytes.size();) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int err = w < 0 ? errno : EIO;
+      ::close(fd);
+      ::unlink(path.c_str());
+      throw std::runtime_error(path + ": cannot write (" + reason(err) + "); the partial file was removed");
+    }
+    done += static_cast<size_t>(w);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(path.c_str());
+    throw std::runtime_error(path + ": cannot write (" + reason(err) + "); the partial file was removed");
+  }
 }
 }  // namespace
 
@@ -76,18 +137,81 @@ struct VideoWriter::Impl {
   void rethrow() {
     if (!error.empty()) throw std::runtime_error(error);
   }
+
+  // Ends the worker (after the queued frames) and closes the encoder.
+  void finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stopping = true;
+    }
+    changed.notify_all();
+    if (worker.joinable()) worker.join();
+    if (video.isOpened()) video.release();
+    open = false;
+  }
+
+  // Ends the movie after a failure: the encoder closed, a partial regular file removed.
+  [[noreturn]] void discard(const std::string& why) {
+    finish();
+    std::error_code ec;
+    const bool removed = std::filesystem::is_regular_file(path, ec) && std::filesystem::remove(path, ec);
+    throw std::runtime_error(path + ": " + why + (removed ? "; the partial movie was removed" : ""));
+  }
+
+  std::string disk_note() const {
+    const long long free = free_bytes(path);
+    if (free < 0) return "";
+    return free < 64 * 1024 ? "; its file system is full" : "; its file system has " + std::to_string(free >> 10) + " KiB free";
+  }
+
+  // OpenCV's encoder reports no write errors: after release(), read the movie back (its frame
+  // count, as a player sees it). A device is probed with one byte (/dev/full fails); a pipe is
+  // taken on trust.
+  void verify() {
+    if (!pattern.empty() || encoded == 0) return;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) discard("the movie file is missing after encoding (" + reason(errno) + ")");
+    if (S_ISCHR(st.st_mode)) {
+      const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+      const bool ok = fd >= 0 && ::write(fd, "", 1) == 1;
+      const int err = errno;
+      if (fd >= 0) ::close(fd);
+      if (!ok) throw std::runtime_error(path + ": cannot write (" + reason(err) + ")");
+      return;
+    }
+    if (!S_ISREG(st.st_mode)) return;
+    double n = -1;
+    bool last = false;  // the last frame decodes (a truncated AVI still has a rewritten header)
+    {
+      QuietStderr quiet;  // FFmpeg's own complaint ("moov atom not found"): ours is the one line
+      try {
+        cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+        if (cap.isOpened()) n = cap.get(cv::CAP_PROP_FRAME_COUNT);
+        cv::Mat m;
+        last = n == encoded && cap.set(cv::CAP_PROP_POS_FRAMES, n - 1) && cap.read(m) && m.size() == size;
+      } catch (const cv::Exception&) {
+      }
+    }
+    if (n == encoded && last) return;
+    if (n == encoded) discard("the movie's last frame does not decode (" + std::to_string(encoded) + " frames encoded" + disk_note() + ")");
+    discard(n < 0 ? "the movie written is unreadable (" + std::to_string(encoded) + " frames encoded" + disk_note() + ")"
+                  : "the movie reads back " + std::to_string(static_cast<long>(n)) + " of " + std::to_string(encoded) +
+                        " frames encoded" + disk_note());
+  }
 };
 
 void write_png(const std::string& path, const cv::Mat& bgr) {
   if (bgr.empty()) throw std::runtime_error("write_png: empty image for " + path);
   make_parent(path);
+  std::vector<uchar> png;  // encoded in memory, then written with every write checked
   bool ok = false;
   try {
-    ok = cv::imwrite(path, bgr, {cv::IMWRITE_PNG_COMPRESSION, 6});
+    ok = cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 6});
   } catch (const cv::Exception& e) {
-    throw std::runtime_error("write_png: cannot write " + path + ": " + e.what());
+    throw std::runtime_error("write_png: cannot encode " + path + ": " + e.what());
   }
-  if (!ok) throw std::runtime_error("write_png: cannot write " + path);
+  if (!ok) throw std::runtime_error("write_png: cannot encode " + path);
+  write_all(path, png);
 }
 
 VideoWriter::VideoWriter(const std::string& path, double fps, cv::Size size) : impl_(std::make_unique<Impl>()) {
@@ -116,7 +240,8 @@ VideoWriter::VideoWriter(const std::string& path, double fps, cv::Size size) : i
   }
   make_parent(path);
   impl_->video.open(path, cv::CAP_FFMPEG, fourcc, fps, size, true);
-  if (!impl_->video.isOpened()) throw std::runtime_error("VideoWriter: encoder cannot open '" + path + "'");
+  if (!impl_->video.isOpened())
+    throw std::runtime_error("VideoWriter: encoder cannot open '" + path + "'" + impl_->disk_note());
   impl_->open = true;
   impl_->worker = std::thread([this] { impl_->run(); });
 }
@@ -126,6 +251,9 @@ void VideoWriter::write(const cv::Mat& bgr) {
   if (bgr.type() != CV_8UC3 || bgr.size() != impl_->size)
     throw std::runtime_error("VideoWriter: frame must be 8-bit BGR " + std::to_string(impl_->size.width) + "x" +
                              std::to_string(impl_->size.height));
+  // The encoder does not report a full disk: look before each frame (a PNG sequence's own writes are checked).
+  if (impl_->pattern.empty() && free_bytes(impl_->path) == 0)
+    impl_->discard("its file system is full after " + std::to_string(frames_) + " frames");
   {
     std::unique_lock<std::mutex> lock(impl_->mutex);
     impl_->rethrow();
@@ -138,15 +266,9 @@ void VideoWriter::write(const cv::Mat& bgr) {
 
 void VideoWriter::close() {
   if (!impl_ || !impl_->open) return;
-  {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    impl_->stopping = true;
-  }
-  impl_->changed.notify_all();
-  if (impl_->worker.joinable()) impl_->worker.join();  // drains the queue first
-  if (impl_->video.isOpened()) impl_->video.release();
-  impl_->open = false;
+  impl_->finish();  // drains the queue first
   impl_->rethrow();
+  impl_->verify();
 }
 
 VideoWriter::~VideoWriter() {
