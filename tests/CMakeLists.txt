@@ -39,3 +39,9 @@ find_program(MYXO_PYTHON3 NAMES python3)
 add_test(NAME mdanalysis COMMAND ${MYXO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mdanalysis_test.py
   $<TARGET_FILE:myxo> ${CMAKE_CURRENT_BINARY_DIR}/mdanalysis_scratch)
 set_tests_properties(mdanalysis PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios")
+
+# Full disk, failed writes and signals through the myxo executable (issue 15); the full-disk
+# checks mount small tmpfs file systems when run as root (CI), and are skipped otherwise.
+add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:myxo>
+  ${CMAKE_CURRENT_BINARY_DIR}/reliability_scratch ${MYXO_PYTHON3})
+set_tests_properties(reliability PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios" TIMEOUT 300)

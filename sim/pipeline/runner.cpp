@@ -160,7 +160,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& opt) {
       try {
         write_text(opt.summary, summary_json(s, m, result, sim ? sim->force_terms() : std::vector<std::string>{},
                                              "error", msg));
-        msg += "; " + opt.summary + " says \"error\"" + (writer ? " (written after the trajectory was closed)" : "");
+        msg += "; " + opt.summary + (writer ? " now says \"error\" (written once the trajectory was closed)" : " says \"error\"");
       } catch (const std::exception& e2) {
         msg += "; " + opt.summary + " could not be written either (" + e2.what() + ")";
       }
