@@ -145,7 +145,7 @@ if [ $root -eq 1 ]; then
   check "full disk: no partial m.avi left" test ! -e "$m/m.avi"
   umount "$m"
   big=$dir/term/trajectory.h5
-  for kb in 8 12 16 24 32; do  # somewhere in there the CSV, the JSON or a PNG no longer fits
+  for kb in 8 16 24; do  # here analysis.json, then a PNG (0 bytes), then a PNG (8 KiB) no longer fits
     m=$(tmpfs $kb)
     run_out 1 "$m/an/" -- "$myxo" analyze "$big" --out "$m/an"
     umount "$m"
