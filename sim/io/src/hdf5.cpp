@@ -169,7 +169,8 @@ int reserve(const Id& file, hsize_t bytes, const Ctx& ctx) {
     rc = ::fallocate(fd, FALLOC_FL_KEEP_SIZE, static_cast<off_t>(from), static_cast<off_t>(size + bytes - from));
   } while (rc != 0 && errno == EINTR);
   if (rc == 0) return 0;
-  if (errno != EOPNOTSUPP && errno != ENOSYS) return errno;
+  if (errno == ENOSPC || errno == EDQUOT || errno == EFBIG) return errno;  // the space is not there
+  // Anything else (EOPNOTSUPP on NFS and the like): fall back to the file system's free space.
   struct statvfs fs {};
   if (::fstatvfs(fd, &fs) != 0) return 0;  // cannot tell: let HDF5 try
   return static_cast<hsize_t>(fs.f_bavail) * fs.f_frsize < bytes ? ENOSPC : 0;
