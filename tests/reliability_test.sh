@@ -80,19 +80,19 @@ sig=(demo --threads 1 --set output.duration=1.2 --set output.frame_interval=0.6)
 "$myxo" run "${sig[@]}" --out "$dir/whole" >/dev/null 2>&1
 check "uninterrupted run completes" test "$(status "$dir/whole")" = complete
 # start_then SIGNAL OUT: start the run, send SIGNAL 1 s after frame 0 (mid-interval: an interval
-# takes 2-3 s), print the exit code and the seconds from the signal to the exit.
+# takes 2-3 s), print the exit code and the milliseconds from the signal to the exit.
 start_then() {
   local t0 t1 rc
   "$myxo" run "${sig[@]}" --out "$2" >/dev/null 2>&1 &
   local pid=$!
   for _ in $(seq 100); do [ -s "$2/summary.json" ] && break; sleep 0.1; done
   sleep 1
-  t0=$(date +%s.%N); kill "-$1" $pid; wait $pid; rc=$?; t1=$(date +%s.%N)
-  echo "$rc $(echo "$t1 - $t0" | bc)"
+  t0=$(date +%s%N); kill "-$1" $pid; wait $pid; rc=$?; t1=$(date +%s%N)
+  echo "$rc $(((t1 - t0) / 1000000))"
 }
-read -r rc secs <<<"$(start_then TERM "$dir/term")"
+read -r rc ms <<<"$(start_then TERM "$dir/term")"
 check "SIGTERM: exit 143 (got $rc)" test "$rc" -eq 143
-check "SIGTERM: stopped within 1 s ($secs s), mid-interval" test "$(echo "$secs < 1" | bc)" -eq 1
+check "SIGTERM: stopped within 1 s ($ms ms), mid-interval" test "$ms" -lt 1000
 check "SIGTERM: summary says \"interrupted\"" test "$(status "$dir/term")" = interrupted
 if [ $has_h5py -eq 1 ]; then
   check "SIGTERM: the trajectory ends with frame 0 (the partial interval dropped)" test "$(frames "$dir/term/trajectory.h5")" = 1
@@ -104,8 +104,8 @@ if [ $has_h5py -eq 1 ]; then
 else
   echo "SKIP: no h5py for $py: resume not compared bit for bit"
 fi
-read -r rc secs <<<"$(start_then INT "$dir/int")"
-check "SIGINT: exit 130 (got $rc) within 1 s ($secs s)" test "$rc" -eq 130 -a "$(echo "$secs < 1" | bc)" -eq 1
+read -r rc ms <<<"$(start_then INT "$dir/int")"
+check "SIGINT: exit 130 (got $rc) within 1 s ($ms ms)" test "$rc" -eq 130 -a "$ms" -lt 1000
 
 # myxo movie: stops at the next step too, and the movie plays up to its last frame.
 "$myxo" movie "${sig[@]}" --out "$dir/sig.mp4" >/dev/null 2>"$dir/movie.err" &
@@ -125,9 +125,9 @@ printf 'scenario = "demo"\nseeds = [1, 2]\nparallel = 2\nset = ["output.duration
 pid=$!
 for _ in $(seq 100); do compgen -G "$dir/sweep/*/summary.json" >/dev/null && break; sleep 0.1; done
 sleep 1
-t0=$(date +%s.%N); kill -TERM $pid; wait $pid; rc=$?; t1=$(date +%s.%N)
-secs=$(echo "$t1 - $t0" | bc)
-check "sweep + SIGTERM: exit 143 (got $rc) within 2 s ($secs s)" test "$rc" -eq 143 -a "$(echo "$secs < 2" | bc)" -eq 1
+t0=$(date +%s%N); kill -TERM $pid; wait $pid; rc=$?; t1=$(date +%s%N)
+ms=$(((t1 - t0) / 1000000))
+check "sweep + SIGTERM: exit 143 (got $rc) within 2 s ($ms ms)" test "$rc" -eq 143 -a "$ms" -lt 2000
 
 # ---- 3. failed writes of movies and analyses report failure
 traj=$dir/whole/trajectory.h5
