@@ -128,6 +128,8 @@ sleep 1
 t0=$(date +%s%N); kill -TERM $pid; wait $pid; rc=$?; t1=$(date +%s%N)
 ms=$(((t1 - t0) / 1000000))
 check "sweep + SIGTERM: exit 143 (got $rc) within 2 s ($ms ms)" test "$rc" -eq 143 -a "$ms" -lt 2000
+check "sweep + SIGTERM: table.csv says interrupted, not failed" \
+  sh -c "grep -q ',interrupted\$' '$dir/sweep/table.csv' && ! grep -q 'failed' '$dir/sweep/table.csv'"
 
 # ---- 3. failed writes of movies and analyses report failure
 traj=$dir/whole/trajectory.h5

@@ -216,6 +216,9 @@ std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_di
       Job job = jobs[i];  // a private copy: table_text reads jobs under mu meanwhile
       try {
         run_one(spec, job);
+      } catch (const RunInterrupted&) {  // a signal: resumable, not a failure
+        job.row.status = "interrupted";
+        job.row.skipped = false;
       } catch (const std::exception& e) {
         mark_failed(job.row, e.what());
         job.row.skipped = false;
