@@ -1,7 +1,9 @@
-// Short-range guiding (thesis 5.2): head-to-tail adhesion, the first Chapter 5 force law.
+// Short-range guiding (thesis 5.2): head-to-tail adhesion (a), active following (b), passive
+// following (c), and the form of the guiding range (docs/MODEL.md D28, D29).
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "myxo/laws/head_tail_adhesion.hpp"
 #include "myxo/model.hpp"
@@ -25,12 +27,23 @@ Population follower_and_leader(const CellParams& c, double gap) {
   return p;
 }
 
-ModelParams guided(double F_max_pN = 200, double d_g_um = 0.25) {
+// The same, with the leader moved sideways so that its tail particle lies at distance W + gap from
+// the follower's head in the direction `angle` (rad) from the x axis: the pull has a normal part.
+Population beside(const CellParams& c, double gap, double angle) {
+  Population p = follower_and_leader(c, gap);
+  const double d = c.W + gap;
+  const Eigen::RowVector2d tail = p.r.row(2 * c.N - 1);
+  const Eigen::RowVector2d shift = Eigen::RowVector2d(d * std::cos(angle), d * std::sin(angle)) - tail;
+  for (int i = 0; i < c.N; ++i) p.r.row(c.N + i) += shift;
+  return p;
+}
+
+ModelParams guided(double F_max_pN = 200, double d_g_um = 0.25, const char* which = "guiding.head_tail_adhesion") {
   ModelParams m;
   m.domain.periodic = false;
-  m.contacts = m.bending_limiter = false;  // the adhesion alone
+  m.contacts = m.bending_limiter = false;  // the guiding force alone
   m.reversal.enabled = false;
-  m.law_values["guiding.head_tail_adhesion"] = 1;
+  m.law_values[which] = 1;
   m.law_values["guiding.max_force"] = F_max_pN * 1e-12;
   m.law_values["guiding.distance"] = d_g_um * 1e-6;
   return m;
@@ -42,6 +55,21 @@ Positions forces(const ModelParams& m, const Population& p) {
   model.forces(p, p.r, F);
   return F;
 }
+
+Positions velocity(const ModelParams& m, const Population& p) {
+  Model model(m);
+  Positions v;
+  model.velocity(p, p.r, v);
+  return v;
+}
+
+ModelParams unguided(ModelParams m) {
+  for (const char* k : {"guiding.head_tail_adhesion", "guiding.active_following", "guiding.passive_following"})
+    m.law_values[k] = 0;
+  return m;
+}
+
+const char* const kCases[] = {"guiding.head_tail_adhesion", "guiding.active_following", "guiding.passive_following"};
 
 }  // namespace
 
@@ -117,4 +145,113 @@ TEST_CASE("HeadTailAdhesion in 3D: the same pair lifted to z = W/2 gives the sam
   CHECK((F3.leftCols(2) - F2).cwiseAbs().maxCoeff() <= 1e-9 * F2.cwiseAbs().maxCoeff());
   CHECK(F3.col(2).cwiseAbs().maxCoeff() == 0);
   CHECK(F3(0, 0) > 0);  // the follower's head pulled forward in 3D too
+}
+
+TEST_CASE("ActiveFollowing (case b): a follower held at d_g glides at (F^e + F^g_max)/F^e v_b = 3 v_b, the leader at v_b") {
+  const ModelParams m = guided(200, 0.25, "guiding.active_following");
+  CHECK(Model(m).term_names().back() == "ActiveFollowing");
+  const int N = m.cell.N;
+  const double vb = m.cell.v_b, F_e = m.cell.F_e, F_max = 200e-12;
+  const Population p = follower_and_leader(m.cell, 0.25e-6 * (1 - 1e-12));
+  const Positions v = velocity(m, p), v0 = velocity(unguided(m), p);
+  CHECK(v.topRows(N).col(0).mean() == doctest::Approx((F_e + F_max) / F_e * vb).epsilon(1e-6));  // 3 v_b
+  CHECK(v.topRows(N).col(0).mean() == doctest::Approx(3 * vb).epsilon(1e-6));
+  CHECK((v.bottomRows(N) - v0.bottomRows(N)).cwiseAbs().maxCoeff() == 0);  // the leader: untouched
+  CHECK(v.bottomRows(N).col(0).mean() == doctest::Approx(vb).epsilon(1e-12));
+  // Only the follower's head particle feels it (pole to pole: P_1 = 0).
+  const Positions F = forces(m, p) - forces(unguided(m), p);
+  CHECK(F(0, 0) == doctest::Approx(F_max).epsilon(1e-9));
+  CHECK(F.rowwise().norm().sum() == doctest::Approx(F_max).epsilon(1e-9));
+  // 100 pN of guiding: (100 + 100)/100 v_b (Movie 5.5).
+  const ModelParams weak = guided(100, 0.25, "guiding.active_following");
+  CHECK(velocity(weak, p).topRows(N).col(0).mean() == doctest::Approx(2 * vb).epsilon(1e-6));
+}
+
+TEST_CASE("HeadTailAdhesion (case a): the pair's forces sum to zero and the leader slows") {
+  const ModelParams m = guided();
+  const int N = m.cell.N;
+  for (double frac : {0.3, 0.9}) {
+    CAPTURE(frac);
+    const Population p = follower_and_leader(m.cell, frac * 0.25e-6);
+    const Positions F = forces(m, p) - forces(unguided(m), p);
+    CHECK(F.col(0).sum() == doctest::Approx(0).scale(1e-12 * 200e-12));
+    CHECK(F.col(1).sum() == doctest::Approx(0).scale(1e-12 * 200e-12));
+    const Positions v = velocity(m, p);
+    CHECK(v.bottomRows(N).col(0).mean() == doctest::Approx((1 - 2 * frac) * m.cell.v_b).epsilon(1e-6));
+    CHECK(v.bottomRows(N).col(0).mean() < m.cell.v_b);
+    CHECK(v.topRows(N).col(0).mean() == doctest::Approx((1 + 2 * frac) * m.cell.v_b).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("PassiveFollowing (case c): the follower's speed along its axis never changes, only its head turns") {
+  const ModelParams m = guided(200, 0.25, "guiding.passive_following");
+  const ModelParams off = unguided(m);
+  const CellParams& c = m.cell;
+  const int N = c.N;
+  int steered = 0;
+  // The leader's tail beside and ahead of the follower's head, the follower straight or bent.
+  for (double dy : {0.0, 0.2e-6, -0.35e-6})
+    for (double bend : {0.0, 0.05}) {
+      CAPTURE(dy);
+      CAPTURE(bend);
+      Population p = follower_and_leader(c, 0.1e-6);
+      for (int i = 0; i < N; ++i) {
+        const double a = bend * i;
+        p.r(i, 1) = -c.l0() * i * std::sin(a) * 0.5;  // a gentle curve
+        p.r(N + i, 1) += dy;
+      }
+      const Positions v = velocity(m, p), v0 = velocity(off, p);
+      Model model(m);
+      Positions F;
+      model.forces(p, p.r, F);
+      const BodyAxes& ax = model.axes();
+      for (int i = 0; i < N; ++i) {  // t.v = t.F / zeta^t: the tangential speed of every particle
+        CAPTURE(i);
+        CHECK(ax.t.row(i).dot(v.row(i)) == doctest::Approx(ax.t.row(i).dot(v0.row(i))).epsilon(1e-12).scale(1e-12 * c.v_b));
+      }
+      CHECK((v.bottomRows(N) - v0.bottomRows(N)).cwiseAbs().maxCoeff() == 0);  // the leader: untouched
+      if ((v.topRows(N) - v0.topRows(N)).cwiseAbs().maxCoeff() > 1e-3 * c.v_b) ++steered;
+    }
+  CHECK(steered >= 4);  // the lateral offsets and the bent follower do get steered
+}
+
+TEST_CASE("Guiding: no force at d <= W or d >= W + d_g, for all three cases") {
+  const double d_g = 0.25e-6;
+  for (const char* which : kCases) {
+    CAPTURE(which);
+    const ModelParams m = guided(200, 0.25, which);
+    for (double gap : {-0.1e-6, 0.0, d_g, d_g * (1 + 1e-9), 2 * d_g}) {
+      CAPTURE(gap);
+      const Population p = beside(m.cell, gap, 0.5);  // 0.5 rad off the axis: a normal part too
+      CHECK((forces(m, p) - forces(unguided(m), p)).cwiseAbs().maxCoeff() == 0);
+    }
+    // Just inside either bound it acts (for case c: F^g sin(0.5 rad) across the axis).
+    for (double gap : {1e-3 * d_g, d_g * (1 - 1e-9)}) {
+      CAPTURE(gap);
+      const Population p = beside(m.cell, gap, 0.5);
+      const double F = (forces(m, p) - forces(unguided(m), p)).row(0).norm();
+      const double full = 200e-12 * gap / d_g;
+      CHECK(F == doctest::Approx(which == kCases[2] ? full * std::sin(0.5) : full).epsilon(1e-6));
+    }
+  }
+}
+
+TEST_CASE("guiding.form = axis: d_g is the axis distance, the force at its edge F^g_max (d_g - W)/d_g (D28)") {
+  ModelParams m = guided(200, 2.5, "guiding.active_following");  // the thesis's printed 2.5 um
+  m.law_values["guiding.form"] = 1;
+  const double W = m.cell.W, d_g = 2.5e-6;
+  const Population edge = follower_and_leader(m.cell, (d_g - W) * (1 - 1e-12));
+  CHECK(forces(m, edge)(0, 0) - forces(unguided(m), edge)(0, 0) ==
+        doctest::Approx(200e-12 * (d_g - W) / d_g).epsilon(1e-9));  // 160 pN
+  const Population out = follower_and_leader(m.cell, d_g - W);
+  CHECK((forces(m, out) - forces(unguided(m), out)).cwiseAbs().maxCoeff() == 0);
+  // Read from a scenario; an axis d_g inside the cell is refused, and so are two cases at once.
+  const Scenario s = parse_scenario("[guiding]\nactive_following = true\nform = \"axis\"\ndistance = 2.5\n", "x.toml");
+  CHECK(s.model.law_values.at("guiding.form") == 1);
+  CHECK(Model(s.model).term_names().back() == "ActiveFollowing");
+  CHECK_THROWS_WITH_AS(parse_scenario("[guiding]\nform = \"axis\"\n", "x.toml"),
+                       "x.toml: guiding.distance: with guiding.form = \"axis\" it must exceed cell.width; allowed: > 0 um",
+                       ScenarioError);
+  CHECK_THROWS_WITH_AS(parse_scenario("[guiding]\nactive_following = true\nhead_tail_adhesion = true\n", "x.toml"),
+                       doctest::Contains("at most one of guiding.head_tail_adhesion"), ScenarioError);
 }

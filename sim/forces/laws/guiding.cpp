@@ -1,0 +1,120 @@
+// The geometry of short-range guiding (thesis 5.2) shared by its three cases and by reversal
+// suppression: one head/tail segment pair search, the force of a pair, and which heads are engaged.
+#include "myxo/laws/guiding.hpp"
+
+#include <cmath>
+
+#include "myxo/segment.hpp"
+
+namespace myxo {
+
+namespace {
+
+template <int D>
+HeadTailPair<D> solve(const Positions& r, int h, int t, double box) {
+  const VecD<D> a1 = at<D>(r, h), b1 = at<D>(r, h + 1);
+  const VecD<D> shift = periodic_shift<D>(a1, at<D>(r, t), box);
+  const VecD<D> a2 = at<D>(r, t) + shift, b2 = at<D>(r, t + 1) + shift;
+  const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
+  return {h, t, cp.s, cp.t, std::sqrt(cp.dist2), cp.d};
+}
+
+enum class Role { Head, Tail };
+
+// The one head/tail pair search. Role::Head: fn(pair) for every tail segment (of any cell, c's own
+// included, not the head segment itself) among the grid's candidates of c's head segment;
+// Role::Tail: for every head segment near c's tail segment. Each pair is solved as (head, tail)
+// whichever side asks, so both cells see the same numbers. fn tests d itself.
+template <int D, class Fn>
+void for_each_partner(const Population& pop, const Positions& r, const NeighbourGrid& grid, double box, int c,
+                      Role role, Fn&& fn) {
+  const int N = pop.N, spc = N - 1;
+  const bool head = role == Role::Head;
+  const int mine = head ? head_segment(pop, c) : tail_segment(pop, c);
+  grid.for_each_candidate<D>(c * spc + mine, [&](int q) {
+    const int cq = q / spc, j = q % spc;
+    if (j != (head ? tail_segment(pop, cq) : head_segment(pop, cq)) || (cq == c && j == mine)) return;
+    const int own = c * N + mine, other = cq * N + j;
+    fn(head ? solve<D>(r, own, other, box) : solve<D>(r, other, own, box));
+  });
+}
+
+}  // namespace
+
+GuidingGeometry GuidingGeometry::from(const ModelParams& m) {
+  const double F_max = law_value(m, guiding_key::max_force, guiding_key::max_force_default);
+  const double d_g = law_value(m, guiding_key::distance, guiding_key::distance_default);
+  const bool axis = law_value(m, guiding_key::form, 0.0) != 0;
+  GuidingGeometry g;
+  g.k = F_max / d_g;
+  g.W = m.cell.W;
+  g.outer = axis ? d_g : m.cell.W + d_g;
+  g.box = m.domain.periodic ? m.domain.side : 0.0;
+  return g;
+}
+
+std::string HeadTailGuiding::name() const {
+  switch (case_) {
+    case GuidingCase::Adhesion: return "HeadTailAdhesion";
+    case GuidingCase::Active: return "ActiveFollowing";
+    case GuidingCase::Passive: return "PassiveFollowing";
+  }
+  return "";
+}
+
+template <int D>
+VecD<D> HeadTailGuiding::force(const HeadTailPair<D>& p) const {
+  if (!g_.acts(p.d)) return VecD<D>::Zero();
+  return (-g_.k * (p.d - g_.W) / p.d) * p.delta;  // delta points from the tail to the head: pull the head back
+}
+
+void HeadTailGuiding::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  with_dim(ctx.r.cols(), [&](auto D) { add_forces<D.value>(ctx, first, last, F); });
+}
+
+template <int D>
+void HeadTailGuiding::add_forces(const ForceContext& ctx, int first, int last, Positions& F) const {
+  const Population& pop = ctx.pop;
+  const double box = g_.box;
+  for (int c = first; c < last; ++c) {
+    for_each_partner<D>(pop, ctx.r, *ctx.grid, box, c, Role::Head, [&](const HeadTailPair<D>& p) {
+      const VecD<D> f = force<D>(p);
+      VecD<D> f0 = (1 - p.s) * f, f1 = p.s * f;
+      if (case_ == GuidingCase::Passive) {  // steering: nothing along the body's tangent at either particle
+        const VecD<D> t0 = at<D>(ctx.axes.t, p.head_row), t1 = at<D>(ctx.axes.t, p.head_row + 1);
+        f0 -= t0.dot(f0) * t0;
+        f1 -= t1.dot(f1) * t1;
+      }
+      at<D>(F, p.head_row) += f0;
+      at<D>(F, p.head_row + 1) += f1;
+    });
+    if (case_ != GuidingCase::Adhesion) continue;  // following: the leader feels nothing
+    for_each_partner<D>(pop, ctx.r, *ctx.grid, box, c, Role::Tail, [&](const HeadTailPair<D>& p) {
+      const VecD<D> f = force<D>(p);
+      at<D>(F, p.tail_row) -= (1 - p.u) * f;
+      at<D>(F, p.tail_row + 1) -= p.u * f;
+    });
+  }
+}
+
+std::vector<Key<ModelParams>> GuidingLaw::keys() const {
+  return {law_value_key(key_, KeyType::Boolean, unit::none, Range::any(), 0.0,
+                        case_ == GuidingCase::Adhesion ? "5.2 (case a)"
+                        : case_ == GuidingCase::Active ? "5.2 (case b)"
+                                                       : "5.2 (case c)",
+                        doc_, "at most one of the three guiding cases")};
+}
+
+void HeadEngagement::engaged(const Population& pop, std::vector<char>& out) {
+  out.assign(static_cast<size_t>(pop.cells()), 0);
+  if (pop.N < 2 || pop.cells() == 0) return;
+  grid_.build(pop, pop.r, g_.outer, g_.box);
+  with_dim(pop.r.cols(), [&](auto D) {
+    for (int c = 0; c < pop.cells(); ++c)
+      for_each_partner<D.value>(pop, pop.r, grid_, g_.box, c, Role::Head, [&](const HeadTailPair<D.value>& p) {
+        if (p.d < g_.outer) out[static_cast<size_t>(c)] = 1;
+      });
+  });
+}
+
+}  // namespace myxo
