@@ -12,7 +12,7 @@ Simulation::Simulation(const ModelParams& params, Population initial, uint64_t s
       pop_(std::move(initial)),
       model_(params),
       integrator_(make_integrator(params.solver, params.max_step())),
-      reversals_(params.reversal),
+      reversals_(params),
       rng_(seed),
       threads_(threads > 0 ? threads : omp_get_max_threads()) {
   if (lateral_restriction_law().needed(params_)) restriction_ = std::make_unique<LateralRestriction>(params_.restriction);

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "myxo/force_law.hpp"
+#include "myxo/laws/guiding.hpp"
 #include "myxo/units.hpp"
 
 namespace myxo::schema {
@@ -49,6 +50,14 @@ SKey optional_real(std::string path, Unit u, Range r, Field field, double unset,
     if (v == unset || (std::isnan(unset) && std::isnan(v))) return std::nullopt;
     return KeyValue(v);
   };
+  return k;
+}
+
+SKey lift(const Key<ModelParams>& law) {
+  SKey k;
+  static_cast<KeyInfo&>(k) = law;
+  k.get = [g = law.get](const S& s) { return g(s.model); };
+  k.set = [st = law.set](S& s, const KeyValue& v) { st(s.model, v); };
   return k;
 }
 
@@ -120,6 +129,10 @@ std::vector<SKey> core_keys() {
     f.set = [](S& s, const KeyValue& v) { s.model.reversal.sd = std::get<double>(v) * s.model.reversal.mean; };
     k.push_back(input_only(f));
   }
+  // Kept in law_values (the reversal events read it; the guiding geometry says which heads are held).
+  k.push_back(lift(law_value_key(reversal_suppression_key, KeyType::Boolean, unit::none, Range::any(), 0.0, "5.3 (D30)",
+                                 "a cell whose head is in a head-to-tail interaction (d < W + d_g from a tail, "
+                                 "guiding.distance, guiding.form) does not reverse; its clock restarts")));
 
   k.push_back(string_choice("init.kind", {"straight", "two-random", "random", "aligned-random", "aligned-packed", "h5md", "csv"},
                             [](S& s) -> std::string { return init_kind_text(s.init.kind); }, "2.3", "initial configuration"));
@@ -207,14 +220,6 @@ std::vector<SKey> core_keys() {
   k.push_back(real_key<S>("output.camera_elevation", unit::degree, Range::between(5, 90),
                           [](S& s) -> double& { return s.output.camera_elevation; }, "",
                           "perspective: the view's angle above the substrate", "perspective"));
-  return k;
-}
-
-SKey lift(const Key<ModelParams>& law) {
-  SKey k;
-  static_cast<KeyInfo&>(k) = law;
-  k.get = [g = law.get](const S& s) { return g(s.model); };
-  k.set = [st = law.set](S& s, const KeyValue& v) { st(s.model, v); };
   return k;
 }
 

@@ -29,6 +29,9 @@ inline constexpr const char* form = "guiding.form";  // law_values: 0 = "gap", 1
 inline constexpr double max_force_default = 200e-12;  // thesis 5.2: 200 pN unless a movie says 100 or 1000
 inline constexpr double distance_default = 0.25e-6;   // thesis 5.2 "2.5 um (i.e. half of ... W)": W/2, D28
 }  // namespace guiding_key
+// Reversal suppression (thesis 5.3, D30): a scenario key of the reversal events (Boolean, in
+// ModelParams::law_values), whose "head in interaction" is this file's HeadEngagement.
+inline constexpr const char* reversal_suppression_key = "reversal.suppression";
 
 // Where the force acts and how strong it is. form "gap" (D28, default): d_g is the gap d - W, the
 // force acts for W < d < W + d_g and reaches F^g_max at d = W + d_g. form "axis" (the thesis's words
