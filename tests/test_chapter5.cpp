@@ -2,11 +2,13 @@
 // interaction (thesis 5.3, docs/MODEL.md D30) and the shipped Movie 5.x scenarios.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "myxo/laws/guiding.hpp"
 #include "myxo/reversals.hpp"
+#include "myxo/pipeline.hpp"
 #include "myxo/scenario.hpp"
 #include "myxo/simulation.hpp"
 
@@ -123,5 +125,83 @@ TEST_CASE("reversal suppression in a run: a closed periodic chain of actively fo
       MESSAGE("free chain: " << sim.stats().reversals << " reversals in 5 min");
       CHECK(sim.stats().reversals >= 12);
     }
+  }
+}
+
+namespace {
+struct MovieRow {
+  const char* name;
+  double k_a;       // N*m: very flexible 1e-18 ... very rigid 1e-15 (B = 7e-25 ... 6e-22 J*m, D10)
+  const char* guiding;  // the one guiding case switched on, or nullptr
+  double F_max_pN;
+  bool high, reversing, suppression;
+};
+constexpr double VF = 1e-18, FL = 1e-17, RI = 1e-16, VR = 1e-15;
+constexpr const char* A = "guiding.head_tail_adhesion";
+constexpr const char* B = "guiding.active_following";
+constexpr const char* C = "guiding.passive_following";
+// MOVIES.md, Chapter 5 (5.16-5.19, the spiral aggregate, are not shipped: docs/MODEL.md D31).
+const MovieRow kMovies[] = {
+    {"5.1", FL, nullptr, 200, false, false, false}, {"5.2", FL, C, 200, false, false, false},
+    {"5.3", FL, B, 200, false, false, false},       {"5.4", FL, A, 200, false, false, false},
+    {"5.5", FL, B, 100, false, false, false},       {"5.6", VF, nullptr, 200, false, false, false},
+    {"5.7", RI, nullptr, 200, false, false, false}, {"5.8", VR, nullptr, 200, false, false, false},
+    {"5.9", VF, B, 200, false, false, false},       {"5.10", RI, B, 200, false, false, false},
+    {"5.11", VR, B, 200, false, false, false},      {"5.12", VF, B, 200, false, false, false},
+    {"5.13", FL, B, 200, false, false, false},      {"5.14", RI, B, 200, false, false, false},
+    {"5.15", VR, B, 200, false, false, false},      {"5.20", VF, nullptr, 200, true, false, false},
+    {"5.21", FL, nullptr, 200, true, false, false}, {"5.22", RI, nullptr, 200, true, false, false},
+    {"5.23", VR, nullptr, 200, true, false, false}, {"5.24", VF, B, 200, true, false, false},
+    {"5.25", FL, B, 200, true, false, false},       {"5.26", RI, B, 200, true, false, false},
+    {"5.27", VR, B, 200, true, false, false},       {"5.28", VF, B, 200, false, true, false},
+    {"5.29", FL, B, 200, false, true, false},       {"5.30", RI, B, 200, false, true, false},
+    {"5.31", VR, B, 200, false, true, false},       {"5.32", VF, B, 200, false, true, true},
+    {"5.33", FL, B, 200, false, true, true},        {"5.34", RI, B, 200, false, true, true},
+    {"5.35", VR, B, 200, false, true, true},        {"5.36", VF, nullptr, 200, false, true, true},
+    {"5.37", FL, nullptr, 200, false, true, true},  {"5.38", RI, nullptr, 200, false, true, true},
+    {"5.39", VR, nullptr, 200, false, true, true},
+};
+std::string movie_path(const char* name) { return std::string(MYXO_SOURCE_DIR) + "/scenarios/movie-" + name + ".toml"; }
+}  // namespace
+
+TEST_CASE("Movie 5.x scenarios carry the thesis's Chapter 5 parameters (MOVIES.md, 5.2)") {
+  for (const MovieRow& row : kMovies) {
+    CAPTURE(row.name);
+    const Scenario s = load_scenario(movie_path(row.name));
+    const ModelParams& m = s.model;
+    CHECK(m.cell.k_a == doctest::Approx(row.k_a).epsilon(0.01));
+    for (const char* key : {A, B, C}) CHECK((law_value(m, key, 0) != 0) == (row.guiding == key));
+    CHECK(law_value(m, guiding_key::max_force, 0) == doctest::Approx(row.F_max_pN * 1e-12));
+    CHECK(law_value(m, guiding_key::distance, 0) == doctest::Approx(0.25e-6));
+    CHECK(m.cell.k_c == doctest::Approx(row.high ? 2e-3 : 1e-2));  // 5.2
+    CHECK(m.domain.periodic);
+    const double density = s.init.cells / (m.domain.side * m.domain.side) * 1e-4;  // cm^-2
+    CHECK(density == doctest::Approx(row.high ? 4e7 : 5e6).epsilon(1e-9));
+    CHECK(s.init.kind == (row.high ? InitKind::AlignedPacked : InitKind::Random));
+    CHECK(m.reversal.enabled == row.reversing);
+    CHECK((law_value(m, reversal_suppression_key, 0) != 0) == row.suppression);
+    CHECK(m.rules == Rules::Chapter3);
+    CHECK(m.cell.engine == EngineKind::Distributed);
+    CHECK_FALSE(m.restriction.enabled);
+    CHECK(s.output.duration == doctest::Approx(360 * 60.0));  // 6 h
+    const std::string n = row.name;
+    const bool strain = n == "5.12" || n == "5.13" || n == "5.14" || n == "5.15";  // strain-energy colouring
+    CHECK(s.output.colouring == (strain ? "strain" : "speed"));
+  }
+}
+
+TEST_CASE("Movie 5.x scenarios run: 40 cells for 1 s each, every guiding and suppression term constructed") {
+  for (const MovieRow& row : kMovies) {
+    CAPTURE(row.name);
+    Scenario s = load_scenario(movie_path(row.name));
+    apply_overrides(s, {"init.cells=40", "output.duration=0.2", "output.frame_interval=0.1"});
+    Simulation sim(s.model, initial_population(s, s.model), s.seed, 1);
+    const auto terms = sim.force_terms();
+    const std::string want = row.guiding == A ? "HeadTailAdhesion" : row.guiding == B ? "ActiveFollowing"
+                             : row.guiding == C ? "PassiveFollowing" : "";
+    for (const char* name : {"HeadTailAdhesion", "ActiveFollowing", "PassiveFollowing"})
+      CHECK((std::find(terms.begin(), terms.end(), name) != terms.end()) == (want == name));
+    REQUIRE_NOTHROW(sim.advance_to(1.0));
+    CHECK(sim.time() == 1.0);
   }
 }
