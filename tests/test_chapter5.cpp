@@ -6,7 +6,9 @@
 #include <cmath>
 #include <string>
 
+#include "myxo/init.hpp"
 #include "myxo/laws/guiding.hpp"
+#include "myxo/segment.hpp"
 #include "myxo/reversals.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/scenario.hpp"
@@ -135,12 +137,13 @@ struct MovieRow {
   const char* guiding;  // the one guiding case switched on, or nullptr
   double F_max_pN;
   bool high, reversing, suppression;
+  bool spiral = false;  // starts as one spiral aggregate (5.16-5.19)
 };
 constexpr double VF = 1e-18, FL = 1e-17, RI = 1e-16, VR = 1e-15;
 constexpr const char* A = "guiding.head_tail_adhesion";
 constexpr const char* B = "guiding.active_following";
 constexpr const char* C = "guiding.passive_following";
-// MOVIES.md, Chapter 5 (5.16-5.19, the spiral aggregate, are not shipped: docs/MODEL.md D31).
+// MOVIES.md, Chapter 5.
 const MovieRow kMovies[] = {
     {"5.1", FL, nullptr, 200, false, false, false}, {"5.2", FL, C, 200, false, false, false},
     {"5.3", FL, B, 200, false, false, false},       {"5.4", FL, A, 200, false, false, false},
@@ -149,7 +152,9 @@ const MovieRow kMovies[] = {
     {"5.9", VF, B, 200, false, false, false},       {"5.10", RI, B, 200, false, false, false},
     {"5.11", VR, B, 200, false, false, false},      {"5.12", VF, B, 200, false, false, false},
     {"5.13", FL, B, 200, false, false, false},      {"5.14", RI, B, 200, false, false, false},
-    {"5.15", VR, B, 200, false, false, false},      {"5.20", VF, nullptr, 200, true, false, false},
+    {"5.15", VR, B, 200, false, false, false},      {"5.16", VR, B, 200, false, false, false, true},
+    {"5.17", RI, B, 200, false, false, false, true}, {"5.18", FL, B, 200, false, false, false, true},
+    {"5.19", VF, B, 200, false, false, false, true}, {"5.20", VF, nullptr, 200, true, false, false},
     {"5.21", FL, nullptr, 200, true, false, false}, {"5.22", RI, nullptr, 200, true, false, false},
     {"5.23", VR, nullptr, 200, true, false, false}, {"5.24", VF, B, 200, true, false, false},
     {"5.25", FL, B, 200, true, false, false},       {"5.26", RI, B, 200, true, false, false},
@@ -177,7 +182,7 @@ TEST_CASE("Movie 5.x scenarios carry the thesis's Chapter 5 parameters (MOVIES.m
     CHECK(m.domain.periodic);
     const double density = s.init.cells / (m.domain.side * m.domain.side) * 1e-4;  // cm^-2
     CHECK(density == doctest::Approx(row.high ? 4e7 : 5e6).epsilon(1e-9));
-    CHECK(s.init.kind == (row.high ? InitKind::AlignedPacked : InitKind::Random));
+    CHECK(s.init.kind == (row.spiral ? InitKind::Spiral : row.high ? InitKind::AlignedPacked : InitKind::Random));
     CHECK(m.reversal.enabled == row.reversing);
     CHECK((law_value(m, reversal_suppression_key, 0) != 0) == row.suppression);
     CHECK(m.rules == Rules::Chapter3);
@@ -204,4 +209,43 @@ TEST_CASE("Movie 5.x scenarios run: 40 cells for 1 s each, every guiding and sup
     REQUIRE_NOTHROW(sim.advance_to(1.0));
     CHECK(sim.time() == 1.0);
   }
+}
+
+TEST_CASE("init.kind = spiral: one aggregate, no two cells closer than W, every head but the innermost engaged (D32)") {
+  const Scenario s = load_scenario(movie_path("5.17"));
+  const Population p = initial_population(s, s.model);
+  REQUIRE(p.cells() == 500);
+  const double box = s.model.domain.side, W = s.model.cell.W;
+  // Every cell's segments stay W apart from every other cell's (brute force over pairs of cells).
+  double closest = 1e9, R = 0;
+  const int N = p.N;
+  const Eigen::RowVector2d centre(box / 2, box / 2);
+  for (int a = 0; a < p.cells(); ++a) {
+    for (int i = 0; i < N; ++i) R = std::max(R, (p.r.row(a * N + i) - centre).norm());
+    for (int b = a + 1; b < p.cells(); ++b) {
+      if ((p.r.row(a * N) - p.r.row(b * N)).norm() > 2 * s.model.cell.L) continue;  // too far to touch
+      for (int i = 0; i + 1 < N; ++i)
+        for (int j = 0; j + 1 < N; ++j) {
+          const ClosestPoints cp = closest_points(p.r.row(a * N + i).transpose(), p.r.row(a * N + i + 1).transpose(),
+                                                  p.r.row(b * N + j).transpose(), p.r.row(b * N + j + 1).transpose());
+          closest = std::min(closest, std::sqrt(cp.dist2));
+        }
+    }
+  }
+  MESSAGE("spiral of 500 cells: radius " << R * 1e6 << " um, closest cells " << closest * 1e6 << " um");
+  CHECK(closest >= W * (1 - 1e-9));
+  CHECK(closest < 1.2 * W);  // packed: neighbouring turns almost touch
+  CHECK(R < box / 2);
+  // Chained head to tail along the arm: every head but the innermost cell's is within the guiding range.
+  HeadEngagement eng(GuidingGeometry::from(s.model));
+  std::vector<char> held;
+  eng.engaged(p, held);
+  CHECK(std::count(held.begin(), held.end(), 1) == p.cells() - 1);
+  CHECK(held[0] == 0);
+  // Springs at rest length along the arm (the cells are bent to it, not stretched).
+  for (int c = 0; c < p.cells(); c += 50)
+    for (int i = 0; i + 1 < N; ++i)
+      CHECK((p.r.row(c * N + i + 1) - p.r.row(c * N + i)).norm() == doctest::Approx(s.model.cell.l0()).epsilon(1e-3));
+  // A spiral that does not fit its box is refused.
+  CHECK_THROWS_AS(init::spiral(s.model.cell, 500, 30e-6), std::runtime_error);
 }

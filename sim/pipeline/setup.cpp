@@ -55,6 +55,8 @@ static Population initial_population_of(const Scenario& s, const ModelParams& m)
       if (!in.random_direction) std::fill(p.ke.begin(), p.ke.end(), 1);
       return p;
     }
+    case InitKind::Spiral:
+      return init::spiral(m.cell, in.cells, box, m.domain.periodic);
     case InitKind::H5md: {
       if (const std::string why = input_file::problem(in.file, UINTMAX_MAX); !why.empty())
         throw ScenarioError(in.file + ": " + why);  // HDF5 would block on a FIFO

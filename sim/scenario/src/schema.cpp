@@ -68,6 +68,7 @@ const char* init_kind_text(InitKind k) {
     case InitKind::Random: return "random";
     case InitKind::AlignedRandom: return "aligned-random";
     case InitKind::AlignedPacked: return "aligned-packed";
+    case InitKind::Spiral: return "spiral";
     case InitKind::H5md: return "h5md";
     case InitKind::Csv: return "csv";
   }
@@ -76,7 +77,7 @@ const char* init_kind_text(InitKind k) {
 
 InitKind init_kind(const std::string& v) {
   for (InitKind k : {InitKind::Straight, InitKind::TwoRandom, InitKind::Random, InitKind::AlignedRandom,
-                     InitKind::AlignedPacked, InitKind::H5md, InitKind::Csv})
+                     InitKind::AlignedPacked, InitKind::Spiral, InitKind::H5md, InitKind::Csv})
     if (v == init_kind_text(k)) return k;
   return InitKind::Csv;
 }
@@ -134,7 +135,7 @@ std::vector<SKey> core_keys() {
                                  "a cell whose head is in a head-to-tail interaction (d < W + d_g from a tail, "
                                  "guiding.distance, guiding.form) does not reverse; its clock restarts")));
 
-  k.push_back(string_choice("init.kind", {"straight", "two-random", "random", "aligned-random", "aligned-packed", "h5md", "csv"},
+  k.push_back(string_choice("init.kind", {"straight", "two-random", "random", "aligned-random", "aligned-packed", "spiral", "h5md", "csv"},
                             [](S& s) -> std::string { return init_kind_text(s.init.kind); }, "2.3", "initial configuration"));
   k.back().set = [](S& s, const KeyValue& v) { s.init.kind = init_kind(std::get<std::string>(v)); };
   k.push_back(int_key<S>("init.cells", Range::between(1, 1000000), [](S& s) -> int& { return s.init.cells; }, "2.3",

@@ -25,6 +25,14 @@ Population random(const CellParams& cell, int cells, double box, bool aligned, R
 // Aligned along x and densely packed in rows (thesis Fig 2.7, Ch 4): each row
 // shifted along x at random, each cell +x or -x at random.
 Population aligned_packed(const CellParams& cell, int cells, double box, Rng& rng);
+// One spirally arranged aggregate (thesis 5.3, docs/MODEL.md D32): the cells lie head to tail
+// along an Archimedean spiral r = L + (kSpiralArmSpacing W / 2 pi) theta around the box centre
+// (periodic) or the origin, bent to the arm, each heading inwards (k^e = +1, particle 0 at the
+// inner end) with its head kSpiralPoleGap beyond W behind the tail of the cell ahead. Throws if
+// the aggregate does not fit the box or (never for N >= 2 at these spacings) overlaps.
+inline constexpr double kSpiralArmSpacing = 1.1;  // turns 1.1 W apart: a 0.05 um gap between them
+inline constexpr double kSpiralPoleGap = 0.1e-6;  // m: inside the guiding gap d_g = 0.25 um
+Population spiral(const CellParams& cell, int cells, double box, bool periodic = true);
 // Positions (m, row-major cells*N x 2) and directions from a file or a frame.
 Population from_positions(int N, const std::vector<double>& xy, const std::vector<int>& direction);
 Population from_frame(const Frame& frame);

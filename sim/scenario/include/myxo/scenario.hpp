@@ -25,6 +25,7 @@ enum class InitKind {
   Random,         // random positions and orientations, no overlaps
   AlignedRandom,  // all along +-x, random positions, no overlaps
   AlignedPacked,  // aligned and densely packed lattice (2.A, Fig 2.7)
+  Spiral,         // one spirally arranged aggregate (5.3, docs/MODEL.md D32)
   H5md,           // a frame of an H5MD trajectory
   Csv,            // CSV of particle positions: cell, particle, x, y (um) + engine direction
 };
