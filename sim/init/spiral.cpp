@@ -14,17 +14,12 @@
 namespace myxo::init {
 
 namespace {
-double W_reach(const Population& pop) {  // the longest segment: any pair closer than W < it is found
-  double reach = 1e-9;
-  for (int p = 0; p + 1 < pop.particles(); ++p) reach = std::max(reach, (pop.r.row(p + 1) - pop.r.row(p)).norm());
-  return reach;
-}
 // The smallest distance between segments of different cells (minimum image when box > 0). A cell
 // bent to the arm has segments i, i+2 closer than W = l0 on its inner side, which is its shape and
 // not an overlap (the contacts skip them, D23), so min_separation's same-cell rule does not apply.
-double min_separation_between_cells(const Population& pop, double box) {
+double min_separation_between_cells(const Population& pop, double W, double box) {
   NeighbourGrid grid;
-  grid.build(pop, pop.r, W_reach(pop), box);
+  grid.build(pop, pop.r, W, box);  // every pair closer than W is a candidate
   const int N = pop.N, spc = N - 1;
   double best = std::numeric_limits<double>::infinity();
   for (int s = 0; s < pop.cells() * spc; ++s) {
@@ -77,7 +72,7 @@ Population spiral(const CellParams& cell, int cells, double box, bool periodic) 
     for (int i = 0; i < N; ++i) pop.r.row(c * N + i) = at_arc(c * step + i * l0);
     pop.ke[c] = 1;  // particle 0, the inner end, leads: every cell heads inwards along the arm
   }
-  if (min_separation_between_cells(pop, periodic ? box : 0.0) < W * (1 - 1e-9))
+  if (min_separation_between_cells(pop, W, periodic ? box : 0.0) < W * (1 - 1e-9))
     throw std::runtime_error("spiral: the arrangement overlaps (segments closer than W)");
   return pop;
 }
