@@ -59,6 +59,7 @@ render::RenderOptions render_options(const Scenario& s, const RenderArgs& r) {
   o.camera_y_m = s.output.camera_y;
   o.camera_extent_m = s.output.camera_extent;
   o.camera_elevation_rad = s.output.camera_elevation;
+  o.speed_max_um_min = units::to_um_per_min(s.output.speed_max > 0 ? s.output.speed_max : 2 * s.model.cell.v_b);
   o.samples = r.samples;
   o.title = s.output.title;
   o.furniture = !r.no_furniture;

@@ -201,6 +201,9 @@ std::vector<SKey> core_keys() {
                           "", "movie frames per second"));
   k.push_back(string_choice("output.colouring", {"plain", "speed", "strain", "cluster", "orientation"},
                             [](S& s) -> std::string& { return s.output.colouring; }, "", "what the cells' colour shows"));
+  k.push_back(optional_real("output.speed_max", unit::um_per_min, Range::positive(),
+                            [](S& s) -> double& { return s.output.speed_max; }, 0.0, "speed colouring: top of the colour bar"));
+  k.back().note = "speed colouring: top of the colour bar (0 .. max); default: 2 v_b (8 um/min at v_b = 4 um/min)";
   k.push_back(int_key<S>("output.width", Range::between(16, 7680), [](S& s) -> int& { return s.output.width; }, "",
                          "movie width, pixels", "even"));
   k.push_back(int_key<S>("output.height", Range::between(16, 7680), [](S& s) -> int& { return s.output.height; }, "",

@@ -45,7 +45,8 @@ struct OutputParams {
   double duration = 60.0;        // simulated time, s
   double frame_interval = 10.0;  // simulated time between frames, s
   double fps = 25.0;             // movie frames per second
-  std::string colouring = "plain";  // plain | speed (more in the renderer issue)
+  std::string colouring = "plain";  // plain | speed | strain | cluster | orientation
+  double speed_max = 0;             // speed colouring: top of the colour bar, m/s; 0: 2 v_b
   int width = 1280, height = 720;   // movie size, pixels
   std::string title;                // optional title line
   std::string view = "top";         // top | perspective | front
