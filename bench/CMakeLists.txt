@@ -21,3 +21,9 @@ add_dependencies(bench bench_integrators)
 add_executable(bench_terms EXCLUDE_FROM_ALL bench_terms.cpp)
 target_link_libraries(bench_terms PRIVATE myxo_init myxo_run)
 add_dependencies(bench bench_terms)
+
+# One right-hand-side evaluation at Chapter 2 density: ns per particle, threads, a stretched
+# spring (issue 12; see docs/NUMERICS.md "Kernel cost").
+add_executable(bench_kernel EXCLUDE_FROM_ALL bench_kernel.cpp)
+target_link_libraries(bench_kernel PRIVATE myxo_init myxo_run)
+add_dependencies(bench bench_kernel)

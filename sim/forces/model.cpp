@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 namespace myxo {
 
@@ -35,6 +36,9 @@ void Model::prepare(const Population& pop, const Positions& r) {
     axes_.b.resize(d == 3 ? n : 0, d);
   }
   if (grid_needed_) grid_.build(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0);
+  const ForceContext ctx = context(pop, r);
+  for (const auto& t : terms_) t->prepare(ctx);
+  last_valid_ = false;  // F_ and axes_ are about to be overwritten
   ++evaluations_;
 }
 
@@ -64,6 +68,18 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
     accumulate(pop, r, first, last);
     drag_.velocity(axes_, F_, first * N, last * N, v, &pop.restricted);
   }
+  if (remember_) {
+    last_r_ = r;
+    last_ke_ = pop.ke;
+    last_valid_ = true;
+  }
+}
+
+bool Model::last_forces(const Population& pop, const Positions& r, Positions& F) const {
+  if (!last_valid_ || last_r_.rows() != r.rows() || last_r_.cols() != r.cols() || last_ke_ != pop.ke) return false;
+  if (std::memcmp(last_r_.data(), r.data(), sizeof(double) * static_cast<size_t>(r.size())) != 0) return false;
+  F = F_;
+  return true;
 }
 
 std::vector<double> Model::segment_energy(const Population& pop, const Positions& r) {

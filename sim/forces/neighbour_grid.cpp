@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace myxo {
 
@@ -20,42 +21,65 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   spc_ = N - 1;
   const int nseg = cells * spc_;
   periodic_ = box > 0;
-  bin_x_.resize(nseg);
-  bin_y_.resize(nseg);
-  bin_of_.resize(nseg);
-
-  // Midpoints (wrapped into the box when periodic) and the longest segment.
   box_ = periodic_ ? box : 0.0;
   half_box_ = 0.5 * box_;
-  mx_.resize(nseg);
-  my_.resize(nseg);
-  std::vector<double>& mx = mx_;
-  std::vector<double>& my = my_;
+  reach_ = reach;
   const bool three = r.cols() == 3;
+  for (auto* v : {&mx_, &my_, &hl_, &len_}) v->resize(nseg);
   mz_.resize(three ? nseg : 0);
-  double longest = 0;
+  bin_x_.resize(nseg);
+  bin_y_.resize(nseg);
+  span_.assign(nseg, 1);
+
+  // Midpoints (wrapped into the box when periodic), half lengths, the mean finite length.
+  double sum = 0, longest = 0;
+  int finite = 0;
   for (int c = 0; c < cells; ++c) {
     for (int i = 0; i < spc_; ++i) {
       const int p = c * N + i, s = c * spc_ + i;
       const double ax = r(p, 0), ay = r(p, 1), bx = r(p + 1, 0), by = r(p + 1, 1);
       const double ex = bx - ax, ey = by - ay;
+      double l2 = ex * ex + ey * ey;
       if (three) {
         const double az = r(p, 2), bz = r(p + 1, 2), ez = bz - az;
-        longest = std::max(longest, ex * ex + ey * ey + ez * ez);
+        l2 += ez * ez;
         mz_[s] = 0.5 * (az + bz);
-      } else {
-        longest = std::max(longest, ex * ex + ey * ey);
+      }
+      const double len = std::sqrt(l2);
+      len_[s] = len;
+      hl_[s] = 0.5 * len;
+      if (std::isfinite(len)) {
+        sum += len;
+        longest = std::max(longest, len);
+        ++finite;
       }
       double x = 0.5 * (ax + bx), y = 0.5 * (ay + by);
       if (periodic_) {
         x -= std::floor(x / box) * box;
         y -= std::floor(y / box) * box;
       }
-      mx[s] = x;
-      my[s] = y;
+      mx_[s] = x;
+      my_[s] = y;
     }
   }
-  h_ = reach_ = std::sqrt(longest) + reach;
+  // Long: among the kLong longest (finite) segments, those longer than 1.5x the mean (D41).
+  double limit = std::numeric_limits<double>::infinity();
+  if (finite > kLong && longest > 1.5 * sum / finite) {
+    std::vector<double>& f = scratch_;
+    f.clear();
+    for (double l : len_)
+      if (std::isfinite(l)) f.push_back(l);
+    std::nth_element(f.begin(), f.end() - kLong - 1, f.end());
+    limit = std::max(1.5 * sum / finite, *(f.end() - kLong - 1));
+  }
+  long_.clear();
+  double longest_short = 0;
+  for (int s = 0; s < nseg; ++s) {
+    if (len_[s] > limit) long_.push_back(s);  // (a non-finite length is short: never near anything)
+    else if (len_[s] > longest_short) longest_short = len_[s];
+  }
+  h_ = (longest_short + reach) * kMargin;
+
   double x0 = 0, y0 = 0;
   if (periodic_) {
     nx_ = ny_ = std::max(1, static_cast<int>(std::floor(box / h_)));
@@ -64,10 +88,10 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   } else {
     double x1 = 0, y1 = 0;
     if (nseg > 0) {
-      x0 = *std::min_element(mx.begin(), mx.end());
-      x1 = *std::max_element(mx.begin(), mx.end());
-      y0 = *std::min_element(my.begin(), my.end());
-      y1 = *std::max_element(my.begin(), my.end());
+      x0 = *std::min_element(mx_.begin(), mx_.end());
+      x1 = *std::max_element(mx_.begin(), mx_.end());
+      y0 = *std::min_element(my_.begin(), my_.end());
+      y1 = *std::max_element(my_.begin(), my_.end());
     }
     // Cap the bin count at a few per segment: scattered cells must not allocate a huge grid.
     const double cap = 4.0 * nseg + 16;
@@ -78,26 +102,37 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   }
   const int nb = nx_ * ny_;
   start_.assign(nb + 1, 0);
+  std::vector<int>& bin_of = bin_of_;
+  bin_of.assign(nseg, -1);
   for (int s = 0; s < nseg; ++s) {
-    const int bx = bin_index((mx[s] - x0) / h_, nx_), by = bin_index((my[s] - y0) / h_, ny_);
+    const int bx = bin_index((mx_[s] - x0) / h_, nx_), by = bin_index((my_[s] - y0) / h_, ny_);
     bin_x_[s] = bx;
     bin_y_[s] = by;
-    bin_of_[s] = by * nx_ + bx;
-    ++start_[bin_of_[s] + 1];
+    if (len_[s] > limit) {  // a long segment: the bins its half length + reach + a short half span
+      const double k = std::ceil((hl_[s] + 0.5 * longest_short + reach) * kMargin / h_);
+      span_[s] = static_cast<int>(std::min(k, static_cast<double>(std::max(nx_, ny_))));
+      continue;
+    }
+    bin_of[s] = by * nx_ + bx;
+    ++start_[bin_of[s] + 1];
   }
   for (int b = 0; b < nb; ++b) start_[b + 1] += start_[b];
-  sorted_.resize(nseg);
+  const int nshort = start_[nb];
+  sorted_.resize(nshort);
   std::vector<int> fill(start_.begin(), start_.end() - 1);
-  for (int s = 0; s < nseg; ++s) sorted_[fill[bin_of_[s]]++] = s;  // stable: ascending segment id per bin
-  mx_sorted_.resize(nseg);
-  my_sorted_.resize(nseg);
-  for (int k = 0; k < nseg; ++k) {
-    mx_sorted_[k] = mx[sorted_[k]];
-    my_sorted_[k] = my[sorted_[k]];
+  for (int s = 0; s < nseg; ++s)
+    if (bin_of[s] >= 0) sorted_[fill[bin_of[s]]++] = s;  // stable: ascending segment id per bin
+  slot_of_.assign(nseg, -1);
+  for (int k = 0; k < nshort; ++k) slot_of_[sorted_[k]] = k;
+  for (auto* v : {&mx_sorted_, &my_sorted_, &hl_sorted_}) v->resize(nshort);
+  mz_sorted_.resize(three ? nshort : 0);
+  for (int k = 0; k < nshort; ++k) {
+    const int s = sorted_[k];
+    mx_sorted_[k] = mx_[s];
+    my_sorted_[k] = my_[s];
+    hl_sorted_[k] = hl_[s];
+    if (three) mz_sorted_[k] = mz_[s];
   }
-  mz_sorted_.resize(three ? nseg : 0);
-  if (three)
-    for (int k = 0; k < nseg; ++k) mz_sorted_[k] = mz_[sorted_[k]];
 }
 
 }  // namespace myxo

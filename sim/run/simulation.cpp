@@ -150,7 +150,10 @@ void Simulation::fail(const Positions& before, const std::string& why, int cell)
 }
 
 bool Simulation::update_restriction() {
-  model_.forces(pop_, pop_.r, forces_);
+  // The forces at the accepted state: those of the integrator's last evaluation when it was there
+  // (dopri5's FSAL stage; bit for bit the same), else one more evaluation.
+  model_.remember_evaluations();
+  if (!model_.last_forces(pop_, pop_.r, forces_)) model_.forces(pop_, pop_.r, forces_);
   return restriction_->update(pop_, forces_, model_.axes());
 }
 

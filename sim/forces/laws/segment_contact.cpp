@@ -13,10 +13,8 @@ int same_cell_gap(double W, double l0) {
   return std::max(2, 1 + static_cast<int>(std::ceil(W / l0 - 1e-9)));  // l0 = W within rounding: 2
 }
 
-// Each cell gathers the contact forces on its own segment ends, so a pair is
-// evaluated once from each side. The pair is always solved in a canonical
-// order (lower segment id first) so both sides see bit-identical geometry and
-// the forces are exactly opposite.
+// The energies' loop: each cell gathers the contacts of its own segments, so a pair is met once
+// from each side, solved in the canonical order (lower segment id first) as in build_list.
 template <int D, class Fn>
 void SegmentContact::for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const {
   using V = VecD<D>;
@@ -92,54 +90,165 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
   return true;
 }
 
+namespace {
+constexpr int kBlock = 32;             // cells per work item of the list's build
+constexpr int kMinParallelBlocks = 8;  // as the Model's: fewer blocks, one thread
+}  // namespace
+
+// The narrow phase: every pair solved once (from the side the broad phase visits it from), in
+// its canonical order (lower segment id first), with exactly the geometry and force both cells
+// computed before (D40). Each segment's list holds the pairs it found; rev the others.
 template <int D, bool kInterval>
-void SegmentContact::add_forces(const ForceContext& ctx, int first, int last, Positions& F) const {
+void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   using V = VecD<D>;
-  for (int c = first; c < last; ++c) {
-    for_each_contact<D>(ctx, c, [&](int, int ps, bool s_first, const ClosestPointsD<D>& cp, const V& a1, const V& b1,
-                                    [[maybe_unused]] const V& a2, [[maybe_unused]] const V& b2) {
-      const double d = std::sqrt(cp.dist2);  // the force's magnitude is k^c (W - d) in both rules
-      double s = cp.s, t = cp.t, dl = d;
-      V line = cp.d;  // the line the force acts along, from segment 2 to segment 1
-      if constexpr (kInterval) {
-        const ContactPointsD<D> ip = interval_contact<D>(a1, b1, a2, b2, cp);
-        s = ip.s;
-        t = ip.t;
-        line = ip.d;
-        dl = ip.d.norm();
-      }
-      V dir;
-      if (dl > 1e-6 * W_) {
-        dir = line / dl;
-      } else {  // coincident: push along the normal of the first segment
-        const V u = b1 - a1;
-        const double lu = u.norm();
-        if constexpr (D == 2) {
-          dir = lu > 0 ? Eigen::Vector2d(-u.y() / lu, u.x() / lu) : Eigen::Vector2d(1, 0);
-        } else {  // 3D: the horizontal normal z x u of the first segment, else x (D27)
-          const Eigen::Vector3d n(-u.y(), u.x(), 0.0);
-          const double ln = n.norm();
-          dir = ln > 1e-12 * lu && lu > 0 ? Eigen::Vector3d(n / ln) : Eigen::Vector3d(1, 0, 0);
+  const int N = ctx.pop.N, spc = N - 1, cells = ctx.pop.cells(), nseg = cells * spc;
+  const int blocks = (cells + kBlock - 1) / kBlock;
+  const double W2 = W_ * W_;
+  L.block.resize(static_cast<size_t>(blocks));
+  L.own_begin.resize(static_cast<size_t>(nseg));
+  L.own_end.resize(static_cast<size_t>(nseg));
+  L.rev_start.assign(static_cast<size_t>(nseg) + 1, 0);
+  L.rev_fill.assign(static_cast<size_t>(nseg), 0);
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    std::vector<Contact>& out = L.block[static_cast<size_t>(b)];
+    out.clear();
+    for (int c = b * kBlock; c < std::min(cells, (b + 1) * kBlock); ++c) {
+      for (int i = 0; i < spc; ++i) {
+        const int s = c * spc + i;
+        const size_t begin = out.size();
+        ctx.grid->template for_each_candidate_once<D>(s, [&](int y) {
+          const int cy = y / spc, iy = y % spc;
+          if (y == s || (cy == c && std::abs(i - iy) < gap_)) return;  // neighbours along one cell
+          // The pair in its canonical order: the lower segment id is segment 1.
+          const int lo = std::min(s, y), hi = std::max(s, y);
+          const int ps = (lo / spc) * N + lo % spc, pq = (hi / spc) * N + hi % spc;
+          const int i1 = lo % spc, j = hi % spc;
+          const V a1 = at<D>(ctx.r, ps), b1 = at<D>(ctx.r, ps + 1);
+          const V shift = periodic_shift<D>(a1, at<D>(ctx.r, pq), box_);
+          const V a2 = at<D>(ctx.r, pq) + shift, b2 = at<D>(ctx.r, pq + 1) + shift;
+          const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
+          if (cp.dist2 >= W2) return;
+          if (chapter3_ && !chapter3_keeps<D>(ctx, ps, i1, pq, j, shift, cp.s, cp.t)) return;
+          const double d = std::sqrt(cp.dist2);  // the force's magnitude is k^c (W - d) in both rules
+          double ws = cp.s, wq = cp.t, dl = d;
+          V line = cp.d;  // the line the force acts along, from segment 2 to segment 1
+          if constexpr (kInterval) {
+            const ContactPointsD<D> ip = interval_contact<D>(a1, b1, a2, b2, cp);
+            ws = ip.s;
+            wq = ip.t;
+            line = ip.d;
+            dl = ip.d.norm();
+          }
+          V dir;
+          if (dl > 1e-6 * W_) {
+            dir = line / dl;
+          } else {  // coincident: push along the normal of the first segment
+            const V u = b1 - a1;
+            const double lu = u.norm();
+            if constexpr (D == 2) {
+              dir = lu > 0 ? Eigen::Vector2d(-u.y() / lu, u.x() / lu) : Eigen::Vector2d(1, 0);
+            } else {  // 3D: the horizontal normal z x u of the first segment, else x (D27)
+              const Eigen::Vector3d n(-u.y(), u.x(), 0.0);
+              const double ln = n.norm();
+              dir = ln > 1e-12 * lu && lu > 0 ? Eigen::Vector3d(n / ln) : Eigen::Vector3d(1, 0, 0);
+            }
+          }
+          const V f = (k_ * (W_ - d)) * dir;  // on segment 1, away from segment 2
+          Contact ct{lo, hi, ws, wq, {0, 0, 0}};
+          for (int k = 0; k < D; ++k) ct.f[k] = f[k];
+          out.push_back(ct);
+        });
+        L.own_begin[static_cast<size_t>(s)] = static_cast<int>(begin);
+        L.own_end[static_cast<size_t>(s)] = static_cast<int>(out.size());
+        for (size_t k = begin; k < out.size(); ++k) {
+#pragma omp atomic
+          ++L.rev_start[static_cast<size_t>(out[k].s == s ? out[k].q : out[k].s) + 1];
         }
       }
-      const V f = (k_ * (W_ - d)) * dir;  // on segment 1, away from segment 2
-      if (s_first) {
-        at<D>(F, ps) += (1 - s) * f;
-        at<D>(F, ps + 1) += s * f;
-      } else {
-        at<D>(F, ps) -= (1 - t) * f;
-        at<D>(F, ps + 1) -= t * f;
-      }
-    });
+    }
   }
+  for (int x = 0; x < nseg; ++x) L.rev_start[static_cast<size_t>(x) + 1] += L.rev_start[static_cast<size_t>(x)];
+  L.rev.resize(static_cast<size_t>(L.rev_start.back()));
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    const std::vector<Contact>& own = L.block[static_cast<size_t>(b)];
+    for (int s = b * kBlock * spc; s < std::min(cells, (b + 1) * kBlock) * spc; ++s) {
+      for (int k = L.own_begin[static_cast<size_t>(s)]; k < L.own_end[static_cast<size_t>(s)]; ++k) {
+        const Contact& ct = own[static_cast<size_t>(k)];
+        const size_t other = static_cast<size_t>(ct.s == s ? ct.q : ct.s);
+        int slot;
+#pragma omp atomic capture
+        slot = L.rev_fill[other]++;
+        L.rev[static_cast<size_t>(L.rev_start[other] + slot)] = &ct;  // any order: sorted in apply
+      }
+    }
+  }
+  L.built_for = ctx.r.data();
+  L.rows = ctx.r.rows();
+}
+
+// Adds the listed contacts to the rows of cells [first, last): per segment, its contacts in
+// ascending order of the other segment's id (D40), the lower end's row first as before.
+template <int D>
+void SegmentContact::apply(const ForceContext& ctx, const ContactList& L, int first, int last, Positions& F) const {
+  using V = VecD<D>;
+  const int N = ctx.pop.N, spc = N - 1;
+  struct Item {
+    long key;
+    const Contact* ct;
+  };
+  std::vector<Item> items;
+  for (int c = first; c < last; ++c) {
+    const std::vector<Contact>& own = L.block[static_cast<size_t>(c / kBlock)];
+    for (int i = 0; i < spc; ++i) {
+      const int x = c * spc + i, px = c * N + i;
+      items.clear();
+      for (int k = L.rev_start[static_cast<size_t>(x)]; k < L.rev_start[static_cast<size_t>(x) + 1]; ++k) {
+        const Contact* ct = L.rev[static_cast<size_t>(k)];
+        items.push_back({ct->s == x ? ct->q : ct->s, ct});
+      }
+      for (int k = L.own_begin[static_cast<size_t>(x)]; k < L.own_end[static_cast<size_t>(x)]; ++k) {
+        const Contact* ct = &own[static_cast<size_t>(k)];
+        items.push_back({ct->s == x ? ct->q : ct->s, ct});
+      }
+      std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
+      for (const Item& it : items) {
+        V f;
+        for (int k = 0; k < D; ++k) f[k] = it.ct->f[k];
+        if (it.ct->s == x) {
+          at<D>(F, px) += (1 - it.ct->w_s) * f;
+          at<D>(F, px + 1) += it.ct->w_s * f;
+        } else {
+          at<D>(F, px) -= (1 - it.ct->w_q) * f;
+          at<D>(F, px + 1) -= it.ct->w_q * f;
+        }
+      }
+    }
+  }
+}
+
+void SegmentContact::prepare(const ForceContext& ctx) {
+  with_dim(ctx.r.cols(), [&](auto D) {
+    if (interval_)
+      build_list<D.value, true>(ctx, list_);
+    else
+      build_list<D.value, false>(ctx, list_);
+  });
 }
 
 void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
   with_dim(ctx.r.cols(), [&](auto D) {
+    if (list_.built_for == ctx.r.data() && list_.rows == ctx.r.rows()) {
+      apply<D.value>(ctx, list_, first, last, F);
+      return;
+    }
+    ContactList local;  // used without prepare(): the whole population's list, for these rows
     if (interval_)
-      add_forces<D.value, true>(ctx, first, last, F);
+      build_list<D.value, true>(ctx, local);
     else
-      add_forces<D.value, false>(ctx, first, last, F);
+      build_list<D.value, false>(ctx, local);
+    apply<D.value>(ctx, local, first, last, F);
   });
 }
 

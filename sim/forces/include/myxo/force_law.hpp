@@ -41,6 +41,11 @@ class ForceTerm {
   virtual std::string name() const = 0;
   // Adds the forces (N) on the particles of cells [first, last) to F.
   virtual void add(const ForceContext& ctx, int first, int last, Positions& F) const = 0;
+  // Called by the Model once per evaluation at ctx.r, after the broad phase and before add() on
+  // any block (ctx.axes are not yet computed): work that all blocks share (SegmentContact: each
+  // pair's contact solved once). May use OpenMP threads itself. A term used without it must
+  // still work in add().
+  virtual void prepare(const ForceContext& /*ctx*/) {}
   // An engine term (F^e of the power balance) rather than a conservative one (F^c = -grad E).
   virtual bool engine() const { return false; }
   // Conservative terms: the potential energy (J) over cells [first, last), whose gradient the

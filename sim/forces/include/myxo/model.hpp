@@ -66,6 +66,14 @@ class Model {
   // clamped there, D24) or two consecutive segments within 0.01 rad of pointing opposite ways
   // (the angular spring's force flips sign at alpha = +-pi). Never met at the thesis's strains.
   bool degenerate_geometry(const Population& pop, const Positions& r) const;
+  // From the next velocity() on, keep a copy of the positions and engine directions each is
+  // evaluated at (one copy per evaluation), so that last_forces() can return its forces.
+  void remember_evaluations() { remember_ = true; }
+  // If the last evaluation was velocity() at exactly r (bit for bit) with pop's engine directions
+  // and remember_evaluations() was on: F = its total forces (axes() are its axes), true. Else
+  // false and F untouched. Exact, so reusing it changes nothing (the lateral restriction's forces
+  // at an accepted state: dopri5's last stage is there).
+  bool last_forces(const Population& pop, const Positions& r, Positions& F) const;
   // Tangents and normals of the last evaluation.
   const BodyAxes& axes() const { return axes_; }
 
@@ -90,6 +98,9 @@ class Model {
   Positions F_;
   Positions Fe_, Fc_, v_;  // power(): split forces and velocity
   int evaluations_ = 0;
+  bool remember_ = false, last_valid_ = false;  // last_: velocity()'s state, if remember_
+  Positions last_r_;
+  std::vector<int> last_ke_;
 };
 
 }  // namespace myxo

@@ -24,7 +24,11 @@ class SegmentContact final : public ForceTerm {
       : k_(k_c), W_(W), box_(box), chapter3_(chapter3), interval_(parallel == ParallelContacts::Interval),
         gap_(gap) {}
   std::string name() const override { return "SegmentContact"; }
+  // Each pair is solved once, in prepare() (or, without it, in add() for the whole population),
+  // and its force written to both segments; every segment sums its contacts in ascending order of
+  // the other segment's id, whatever the broad phase and thread count (docs/MODEL.md D40).
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  void prepare(const ForceContext& ctx) override;
   std::optional<double> energy(const ForceContext& ctx, int first, int last) const override;
   bool needs_grid() const override { return true; }
   double reach() const override { return W_; }
@@ -37,12 +41,32 @@ class SegmentContact final : public ForceTerm {
   // D: the dimension (2 or 3), a template so that each has its own loop.
   template <int D, class Fn>
   void for_each_contact(const ForceContext& ctx, int c, Fn&& fn) const;
-  // The force loop, compiled once per rule so that the default path carries no test of the rule.
-  template <int D, bool kInterval>
-  void add_forces(const ForceContext& ctx, int first, int last, Positions& F) const;
   template <int D>
   bool chapter3_keeps(const ForceContext& ctx, int p1, int i1, int p2, int i2, const VecD<D>& shift, double s,
                       double t) const;
+  // One contact between segments s < q: force f on s (-f on q), acting at parameter w_s of s and
+  // w_q of q (the (1-P), P split over the segment ends).
+  struct Contact {
+    int s, q;
+    double w_s, w_q, f[3];
+  };
+  // The contacts of one evaluation, by block of cells: own_begin/own_end[x], the range of the
+  // contacts segment x found in its block's list; rev[rev_start[x]..rev_start[x+1]): those the
+  // other segment found.
+  struct ContactList {
+    std::vector<std::vector<Contact>> block;
+    std::vector<int> own_begin, own_end, rev_start, rev_fill;
+    std::vector<const Contact*> rev;
+    const double* built_for = nullptr;  // ctx.r.data() of the evaluation it was built at
+    long rows = 0;
+  };
+  // The narrow phase of one evaluation, compiled once per rule so that the default path carries
+  // no test of the rule.
+  template <int D, bool kInterval>
+  void build_list(const ForceContext& ctx, ContactList& list) const;
+  template <int D>
+  void apply(const ForceContext& ctx, const ContactList& list, int first, int last, Positions& F) const;
+  ContactList list_;
   double k_, W_, box_;
   bool chapter3_, interval_;
   int gap_;

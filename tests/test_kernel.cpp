@@ -1,0 +1,163 @@
+// The force kernel (issue 12): contacts solved once per pair with both sides written, a broad
+// phase whose bins do not follow one stretched segment, determinism for any thread count, and the
+// lateral restriction's reuse of the last evaluation's forces.
+#include <doctest/doctest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "myxo/forces.hpp"
+#include "myxo/init.hpp"
+#include "myxo/model.hpp"
+#include "myxo/neighbour_grid.hpp"
+#include "myxo/rng.hpp"
+#include "myxo/segment.hpp"
+
+using namespace myxo;
+
+namespace {
+
+const CellParams kCell;
+
+// 150 Table 2.1 cells at Movie 2.6's density, every particle jittered by up to W/2 (so many
+// segments overlap), then particle 5 of cell 0 moved `stretch` along x: two segments of that
+// length cross the population, as in an integrator's trial stage.
+Population crowd(double stretch, double box) {
+  Rng rng(11);
+  Population pop = init::random(kCell, 150, box > 0 ? box : std::sqrt(150 / 5e10), false, rng, box > 0);
+  for (int p = 0; p < pop.particles(); ++p)
+    for (int d = 0; d < 2; ++d) pop.r(p, d) += rng.uniform(-0.1, 0.1) * kCell.W;
+  pop.r(5, 0) += stretch;
+  return pop;
+}
+
+Positions contacts(const Population& pop, double box, double reach, const SegmentContact& sc) {
+  NeighbourGrid grid;
+  grid.build(pop, pop.r, reach, box);
+  Positions F = Positions::Zero(pop.r.rows(), 2);
+  BodyAxes ax;
+  sc.add(ForceContext{pop, pop.r, ax, &grid}, 0, pop.cells(), F);
+  return F;
+}
+
+// Every pair of segments (not neighbours along a cell), thesis rule, summed in the same order as
+// the kernel (by segment, ascending other segment): an all-pairs reference written apart.
+Positions brute_force(const Population& pop, double box) {
+  const int N = pop.N, spc = N - 1, nseg = pop.cells() * spc;
+  Positions F = Positions::Zero(pop.r.rows(), 2);
+  for (int x = 0; x < nseg; ++x) {
+    for (int y = 0; y < nseg; ++y) {
+      const int cx = x / spc, i = x % spc, cy = y / spc, j = y % spc;
+      if (x == y || (cx == cy && std::abs(i - j) < 2)) continue;
+      const int s = std::min(x, y), q = std::max(x, y);
+      const int ps = (s / spc) * N + s % spc, pq = (q / spc) * N + q % spc;
+      const Eigen::Vector2d a1 = pop.r.row(ps), b1 = pop.r.row(ps + 1);
+      const Eigen::Vector2d shift = periodic_shift<2>(a1, Eigen::Vector2d(pop.r.row(pq)), box);
+      const Eigen::Vector2d a2 = Eigen::Vector2d(pop.r.row(pq)) + shift, b2 = Eigen::Vector2d(pop.r.row(pq + 1)) + shift;
+      const ClosestPoints cp = closest_points(a1, b1, a2, b2);
+      if (cp.dist2 >= kCell.W * kCell.W) continue;
+      const double d = std::sqrt(cp.dist2);
+      Eigen::Vector2d dir = cp.d / d;
+      if (!(d > 1e-6 * kCell.W)) {  // crossing (the stretched segment does): the first segment's normal
+        const Eigen::Vector2d u = b1 - a1;
+        dir = Eigen::Vector2d(-u.y(), u.x()) / u.norm();
+      }
+      const Eigen::Vector2d f = (kCell.k_c * (kCell.W - d)) * dir;
+      const int px = (x / spc) * N + x % spc;
+      const double w = x == s ? cp.s : cp.t, sign = x == s ? 1 : -1;
+      F.row(px) += sign * (1 - w) * f.transpose();
+      F.row(px + 1) += sign * w * f.transpose();
+    }
+  }
+  return F;
+}
+
+}  // namespace
+
+TEST_CASE("a 40 um stretched segment: the grid's bins stay those of the unmoved population, 2 long segments") {
+  const double box = std::sqrt(150 / 5e10);
+  NeighbourGrid unmoved, moved;
+  const Population p0 = crowd(0, box), p1 = crowd(40e-6, box);
+  unmoved.build(p0, p0.r, kCell.W, box);
+  moved.build(p1, p1.r, kCell.W, box);
+  CHECK(unmoved.long_segments() == 0);
+  CHECK(moved.long_segments() == 2);
+  CHECK(moved.bins() == unmoved.bins());
+  CHECK(moved.bins() > 100);
+}
+
+TEST_CASE("contact forces with a stretched segment: the grid equals all pairs, bit for bit and a brute force") {
+  for (double box : {std::sqrt(150 / 5e10), 0.0}) {
+    CAPTURE(box);
+    const Population pop = crowd(40e-6, box);
+    for (bool ch3 : {false, true}) {
+      for (ParallelContacts rule : {ParallelContacts::Thesis, ParallelContacts::Interval}) {
+        const SegmentContact sc(kCell.k_c, kCell.W, box, ch3, rule);
+        const Positions grid = contacts(pop, box, kCell.W, sc);
+        const Positions all = contacts(pop, box, 1.0, sc);  // reach 1 m: one bin, every pair a candidate
+        CHECK((grid - all).cwiseAbs().maxCoeff() == 0);
+        CHECK(grid.row(5).norm() > 1e-12);  // the moved particle's segments touch others
+        CHECK(grid.row(4).norm() > 1e-12);
+        if (!ch3 && rule == ParallelContacts::Thesis) {
+          const Positions ref = brute_force(pop, box);
+          CHECK((grid - ref).cwiseAbs().maxCoeff() <= 1e-9 * ref.cwiseAbs().maxCoeff());
+          CHECK(ref.cwiseAbs().maxCoeff() > 1e-12);
+        }
+        Positions sum = Positions::Zero(1, 2);  // action = reaction: the contacts' forces cancel
+        for (int p = 0; p < pop.particles(); ++p) sum += grid.row(p);
+        CHECK(sum.norm() <= 1e-12 * grid.cwiseAbs().sum());
+      }
+    }
+  }
+}
+
+TEST_CASE("Model::velocity: 1 and 2 threads bit-identical; the prepared list equals a term used alone") {
+  ModelParams m;
+  m.domain.periodic = true;
+  m.domain.side = std::sqrt(300 / 5e10);
+  Rng rng(3);
+  Population pop = init::random(m.cell, 300, m.domain.side, false, rng);
+  for (int p = 0; p < pop.particles(); ++p) pop.r(p, 0) += rng.uniform(-0.5, 0.5) * m.cell.W;
+  Model model(m);
+  Positions v1, v2, F;
+  omp_set_num_threads(1);
+  model.velocity(pop, pop.r, v1);
+  omp_set_num_threads(2);
+  model.velocity(pop, pop.r, v2);
+  CHECK((v1 - v2).cwiseAbs().maxCoeff() == 0);
+  CHECK(v1.cwiseAbs().maxCoeff() > 0);
+  // SegmentContact alone (no prepare: its own list) against the Model's forces minus the rest.
+  model.forces(pop, pop.r, F);
+  ModelParams no = m;
+  no.contacts = false;
+  Model without(no);
+  Positions Fn;
+  without.forces(pop, pop.r, Fn);
+  const Positions alone = contacts(pop, m.domain.side, m.cell.W, SegmentContact(m.cell.k_c, m.cell.W, m.domain.side));
+  CHECK(alone.cwiseAbs().maxCoeff() > 1e-12);
+  CHECK((F - Fn - alone).cwiseAbs().maxCoeff() <= 1e-9 * F.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("Model::last_forces: the last velocity()'s forces at exactly that state, else nothing") {
+  ModelParams m;
+  m.domain.periodic = true;
+  m.domain.side = std::sqrt(60 / 5e10);
+  Rng rng(5);
+  Population pop = init::random(m.cell, 60, m.domain.side, false, rng);
+  Model model(m);
+  Positions v, F, G;
+  model.velocity(pop, pop.r, v);
+  CHECK_FALSE(model.last_forces(pop, pop.r, F));  // not remembering yet
+  model.remember_evaluations();
+  model.velocity(pop, pop.r, v);
+  REQUIRE(model.last_forces(pop, pop.r, F));
+  model.forces(pop, pop.r, G);
+  CHECK((F - G).cwiseAbs().maxCoeff() == 0);
+  CHECK_FALSE(model.last_forces(pop, pop.r, F));  // forces() overwrote the state
+  model.velocity(pop, pop.r, v);
+  Positions r = pop.r;
+  r(7, 1) = std::nextafter(r(7, 1), 1.0);
+  CHECK_FALSE(model.last_forces(pop, r, F));  // one bit of one position differs
+  pop.ke[3] = -pop.ke[3];
+  CHECK_FALSE(model.last_forces(pop, pop.r, F));  // an engine direction differs
+}
