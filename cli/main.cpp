@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "produce_command.hpp"
 #include "myxo/scenario.hpp"
 
 namespace {
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("list", "list the shipped scenarios with their descriptions");
 
+  if (const int rc = myxo::cli::produce_commands(app, argc, argv); rc >= 0) return rc;  // produce, gallery
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

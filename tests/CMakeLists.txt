@@ -39,3 +39,12 @@ find_program(MYXO_PYTHON3 NAMES python3)
 add_test(NAME mdanalysis COMMAND ${MYXO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mdanalysis_test.py
   $<TARGET_FILE:myxo> ${CMAKE_CURRENT_BINARY_DIR}/mdanalysis_scratch)
 set_tests_properties(mdanalysis PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios")
+
+# `myxo produce` of two short movies, `myxo gallery`, and the page opened in headless Chromium
+# (Debian's chromium): every <video> loads its metadata (duration > 0), every image loads, no
+# sideways scrolling at phone width, a non-blank screenshot; a broken copy must be reported.
+# Without chromium it fails, unless MYXO_SKIP_BROWSER=1 (then skipped, code 77). docs/GALLERY.md.
+add_test(NAME gallery COMMAND ${MYXO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/gallery_test.py
+  $<TARGET_FILE:myxo> ${CMAKE_CURRENT_BINARY_DIR}/gallery_scratch)
+set_tests_properties(gallery PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
+  SKIP_RETURN_CODE 77 TIMEOUT 300)

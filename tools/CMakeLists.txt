@@ -10,7 +10,12 @@ add_library(myxo_tools STATIC
   sweep_table.cpp
   precision.cpp
   precision_io.cpp
-  precision_plot.cpp)
+  precision_plot.cpp
+  produce.cpp
+  produce_run.cpp
+  produce_table.cpp
+  gallery.cpp
+  gallery_html.cpp)
 target_include_directories(myxo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(myxo_tools PUBLIC myxo_pipeline myxo_analysis myxo_run myxo_scenario
   PRIVATE myxo_io nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)

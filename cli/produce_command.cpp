@@ -1,0 +1,110 @@
+#include "produce_command.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "myxo/gallery.hpp"
+#include "myxo/produce.hpp"
+#include "myxo/scenario.hpp"
+#include "progress.hpp"
+
+namespace myxo::cli {
+
+namespace {
+
+std::string self_exe(const char* argv0) {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n > 0) return std::string(buf, static_cast<size_t>(n));
+  return std::filesystem::absolute(argv0).string();
+}
+
+void say(const std::string& s) {
+  std::printf("%s\n", s.c_str());
+  std::fflush(stdout);
+}
+
+int do_produce(ProduceOptions o) {
+  install_interrupt_handler();
+  o.stop = [] { return interrupted(); };
+  std::vector<ProduceRow> rows = plan_produce(o, say);
+  double total = 0;
+  say("produce: " + std::to_string(rows.size()) + " movie(s) into " + o.out_dir + ", " + std::to_string(o.jobs) +
+      " at once:");
+  for (const auto& r : rows) {
+    total += r.estimate_s;
+    char b[256];
+    std::snprintf(b, sizeof b, "  %-12s %6d cells x %-2d %8.4g simulated min  estimate %-12s (%s)", r.name.c_str(),
+                  r.cells, r.particles, r.duration_min, human_duration(r.estimate_s).c_str(), r.estimate_from.c_str());
+    say(b);
+  }
+  say("estimated wall time: " + human_duration(total / std::max(1, std::min<int>(o.jobs, static_cast<int>(rows.size())))) +
+      " (sum " + human_duration(total) + ")");
+  rows = run_produce(o, rows, say);
+  merge_produce_table(o.out_dir, {});  // the table even when nothing ran
+  int failed = 0, stopped = 0;
+  for (const auto& r : rows) {
+    failed += r.status.rfind("failed", 0) == 0;
+    stopped += r.status == "interrupted" || r.status == "pending";
+  }
+  say("wrote " + o.out_dir + "/produce.csv, produce.md, produce.json (" + std::to_string(rows.size()) + " movies, " +
+      std::to_string(failed) + " failed" + (stopped ? ", " + std::to_string(stopped) + " not finished" : "") + ")");
+  if (interrupted()) return interrupt_exit_code();
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+int produce_commands(CLI::App& app, int argc, char** argv) {
+  static ProduceOptions o;
+  static std::string gallery_dir;
+  auto* p = app.add_subcommand("produce", "simulate, render (movie + poster) and analyse shipped scenarios into one "
+                                          "folder with a table; resumes; exit 1 if a movie failed");
+  p->add_option("names", o.patterns, "shipped names or globs as `myxo list` shows (default: every movie-*)");
+  p->add_option("--out", o.out_dir, "output folder (one subfolder per movie)")->required();
+  p->add_option("--jobs", o.jobs, "scenarios at once (threads split between them)")->capture_default_str()->check(CLI::Range(1, 64));
+  p->add_option("--threads", o.threads, "threads in all (0: all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
+  p->add_option("--set", o.sets, "override a value in every scenario, section.key=value (repeatable)");
+  p->add_option("--duration", o.duration_min, "simulated minutes of every scenario (default: each one's full length)")
+      ->check(CLI::PositiveNumber);
+  p->add_option("--calibrate", o.calibrate_s, "wall seconds at most of each estimate's calibration run (0: size model)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
+  p->add_option("--report-every", o.report_every_s, "seconds between progress lines")->capture_default_str()
+      ->check(CLI::Range(0.1, 86400.0));
+  auto* g = app.add_subcommand("gallery", "write DIR/index.html: every movie produced in DIR, by chapter (static page)");
+  g->add_option("dir", gallery_dir, "folder written by `myxo produce`")->required();
+  if (argc < 2 || (std::strcmp(argv[1], "produce") != 0 && std::strcmp(argv[1], "gallery") != 0)) return -1;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "myxo: %s (see --help)\n", e.what());
+    return 2;
+  }
+  try {
+    if (*p) {
+      o.myxo_exe = self_exe(argv[0]);
+      return do_produce(o);
+    }
+    const int n = write_gallery(gallery_dir);
+    std::printf("wrote %s/index.html (%d produced movies)\n", gallery_dir.c_str(), n);
+    return 0;
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "myxo: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "myxo: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "myxo: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace myxo::cli
