@@ -29,7 +29,7 @@ void say(const std::string& s) {
   std::fflush(stdout);
 }
 
-int do_produce(ProduceOptions o) {
+int do_produce(ProduceOptions o, bool dry_run) {
   install_interrupt_handler();
   o.stop = [] { return interrupted(); };
   std::vector<ProduceRow> rows = plan_produce(o, say);
@@ -37,6 +37,10 @@ int do_produce(ProduceOptions o) {
   say("produce: " + std::to_string(rows.size()) + " movie(s) into " + o.out_dir + ", " + std::to_string(o.jobs) +
       " at once:");
   for (const auto& r : rows) {
+    if (r.status != "pending") {
+      say("  " + r.name + ": " + r.status);
+      continue;
+    }
     total += r.estimate_s;
     char b[256];
     std::snprintf(b, sizeof b, "  %-12s %6d cells x %-2d %8.4g simulated min  estimate %-12s (%s)", r.name.c_str(),
@@ -45,6 +49,7 @@ int do_produce(ProduceOptions o) {
   }
   say("estimated wall time: " + human_duration(total / std::max(1, std::min<int>(o.jobs, static_cast<int>(rows.size())))) +
       " (sum " + human_duration(total) + ")");
+  if (dry_run) return 0;
   rows = run_produce(o, rows, say);
   merge_produce_table(o.out_dir, {});  // the table even when nothing ran
   int failed = 0, stopped = 0;
@@ -63,6 +68,7 @@ int do_produce(ProduceOptions o) {
 int produce_commands(CLI::App& app, int argc, char** argv) {
   static ProduceOptions o;
   static std::string gallery_dir;
+  static bool dry_run = false;
   auto* p = app.add_subcommand("produce", "simulate, render (movie + poster) and analyse shipped scenarios into one "
                                           "folder with a table; resumes; exit 1 if a movie failed");
   p->add_option("names", o.patterns, "shipped names or globs as `myxo list` shows (default: every movie-*)");
@@ -76,6 +82,7 @@ int produce_commands(CLI::App& app, int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
   p->add_option("--report-every", o.report_every_s, "seconds between progress lines")->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
+  p->add_flag("--dry-run", dry_run, "print the plan and the estimates (calibrating), run nothing");
   auto* g = app.add_subcommand("gallery", "write DIR/index.html: every movie produced in DIR, by chapter (static page)");
   g->add_option("dir", gallery_dir, "folder written by `myxo produce`")->required();
   if (argc < 2 || (std::strcmp(argv[1], "produce") != 0 && std::strcmp(argv[1], "gallery") != 0)) return -1;
@@ -90,7 +97,7 @@ int produce_commands(CLI::App& app, int argc, char** argv) {
   try {
     if (*p) {
       o.myxo_exe = self_exe(argv[0]);
-      return do_produce(o);
+      return do_produce(o, dry_run);
     }
     const int n = write_gallery(gallery_dir);
     std::printf("wrote %s/index.html (%d produced movies)\n", gallery_dir.c_str(), n);

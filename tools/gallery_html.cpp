@@ -20,11 +20,11 @@ h1{font-size:1.6em}h2{border-bottom:2px solid #888;padding-bottom:.2em;margin-to
 .meta{font-size:.9em;color:#444;margin:.2em 0}
 video,img{display:block;max-width:100%;height:auto;margin:.4em 0;background:#000}
 img.plot{background:#fff}
-figure{margin:0}figcaption{font-size:.85em;color:#555}
+figure{margin:0}.pair{display:flex;gap:.6em}.pair figure{flex:1 1 0;min-width:0}figcaption{font-size:.85em;color:#555}
 table{border-collapse:collapse;font-size:.85em}td,th{border:1px solid #ddd;padding:.15em .4em;text-align:left}
 .pending li{margin:.2em 0}
 #media-check{font-size:.9em;padding:.5em;border:1px solid #ccc;background:#fff}
-@media (max-width:700px){body{padding:.4em}.card{flex-basis:100%;max-width:100%}table{font-size:.75em}}
+@media (max-width:700px){body{padding:.4em}.pair{flex-direction:column}.card{flex-basis:100%;max-width:100%}table{font-size:.75em}}
 )";
 
 const char* kScript = R"(
@@ -94,11 +94,11 @@ void card(std::ostringstream& o, const GalleryEntry& e) {
     << e.steps << " steps, " << html_escape(e.integrator) << " atol " << number(e.atol_m, 3) << " m</p>\n";
   o << "<video controls preload=\"metadata\" width=\"640\" poster=\"" << n << "/poster.png\" src=\"" << n
     << "/movie.mp4\">" << t << "</video>\n";
-  o << "<figure><img src=\"" << n << "/poster.png\" width=\"640\" alt=\"Poster of " << n
+  o << "<div class=\"pair\">\n<figure><img src=\"" << n << "/poster.png\" width=\"640\" alt=\"Poster of " << n
     << ": the last frame of the movie\"><figcaption>Poster: the last frame</figcaption></figure>\n";
   o << "<figure><img class=\"plot\" src=\"" << html_escape(e.plot) << "\" width=\"640\" alt=\"Analysis of " << n << ": "
     << html_escape(e.plot_measure) << "\"><figcaption>Analysis: " << html_escape(e.plot_measure)
-    << "</figcaption></figure>\n";
+    << "</figcaption></figure>\n</div>\n";
   o << "<details><summary>Parameters that differ from the defaults (" << e.changed.size()
     << ")</summary>\n<table><tr><th>key</th><th>value (user units)</th></tr>\n";
   for (const auto& [k, v] : e.changed)

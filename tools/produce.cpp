@@ -133,11 +133,21 @@ double calibrate(Scenario s, int threads, double cap_s) {
 std::vector<ProduceRow> plan_produce(const ProduceOptions& o, std::function<void(const std::string&)> note) {
   const int threads = threads_per_job(o);
   std::vector<ProduceRow> rows;
-  for (const std::string& name : select_scenarios(o.patterns)) {
-    const Scenario s = scenario_for(name, o);
+  const std::vector<std::string> names = select_scenarios(o.patterns);
+  std::string first_error;
+  for (const std::string& name : names) {
     ProduceRow r;
     r.name = name;
     r.chapter = chapter_of(name);
+    Scenario s;
+    try {  // a --set that one scenario refuses fails that movie; one that all refuse is bad input
+      s = scenario_for(name, o);
+    } catch (const ScenarioError& e) {
+      if (first_error.empty()) first_error = e.what();
+      r.status = std::string("failed: ") + e.what();
+      rows.push_back(r);
+      continue;
+    }
     r.duration_min = units::to_min(s.output.duration);
     r.cells = s.init.cells;
     r.particles = s.model.cell.N;
@@ -173,6 +183,9 @@ std::vector<ProduceRow> plan_produce(const ProduceOptions& o, std::function<void
     r.estimate_s = rate * left_min + post_cost(frames, r.cells);
     rows.push_back(r);
   }
+  if (!first_error.empty() &&
+      std::all_of(rows.begin(), rows.end(), [](const ProduceRow& r) { return r.status.rfind("failed", 0) == 0; }))
+    throw ScenarioError(first_error);
   return rows;
 }
 

@@ -220,7 +220,7 @@ std::vector<ProduceRow> run_produce(const ProduceOptions& o, std::vector<Produce
       ProduceRow r = rows[i];
       bool go_on = true;
       try {
-        go_on = produce_one(o, r, sh, i);
+        if (r.status == "pending") go_on = produce_one(o, r, sh, i);  // else failed in the plan
       } catch (const std::exception& e) {
         r.status = std::string("failed: ") + e.what();
       }
