@@ -9,6 +9,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 
 #include <toml++/toml.h>
 
@@ -209,7 +210,7 @@ std::string html_escape(const std::string& s) {
 }
 
 int write_gallery(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": not a folder (give the --out of `myxo produce`)");
+  if (!fs::is_directory(dir)) throw std::invalid_argument("gallery: " + dir + ": not a folder (give the --out of `myxo produce`)");
   const std::vector<GalleryEntry> e = gallery_entries(dir);
   output::write_file_atomic((fs::path(dir) / "index.html").string(), gallery_html(e));
   return static_cast<int>(std::count_if(e.begin(), e.end(), [](const GalleryEntry& x) { return x.produced; }));

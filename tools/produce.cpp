@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <time.h>
+
 #include <nlohmann/json.hpp>
 
 #include "myxo/output.hpp"
@@ -113,18 +115,27 @@ namespace {
 using namespace produce_detail;
 
 // Wall seconds per simulated minute from a short run: the scenario up to 2 simulated minutes,
-// stopped after the first frame past `cap_s` wall seconds. 0 if it reached no simulated time.
-double calibrate(Scenario s, int threads, double cap_s) {
+// stopped at the first frame (every 1/400 of it) past `cap_s` wall seconds. 0 if it reached no simulated time.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Also sets cpu_rate: CPU seconds per thread per simulated minute (what an idle machine's wall rate would be).
+double calibrate(Scenario s, int threads, double cap_s, double& cpu_rate) {
   const double full_min = units::to_min(s.output.duration);
   const double cal_min = std::min(full_min, 2.0);
   apply_overrides(s, {"output.duration=" + output::number(cal_min, 17),
-                      "output.frame_interval=" + output::number(cal_min / 40, 17)});
+                      "output.frame_interval=" + output::number(cal_min / 400, 17)});
   s.threads = threads;
   RunOptions opt;
   const auto t0 = std::chrono::steady_clock::now();
   opt.stop = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > cap_s; };
+  const double c0 = cpu_seconds();
   const RunResult r = run_scenario(s, opt);
   const double sim_min = units::to_min(r.simulated);
+  cpu_rate = sim_min > 0 ? (cpu_seconds() - c0) / threads / sim_min : 0;
   return sim_min > 0 ? r.stats.wall_seconds / sim_min : 0;
 }
 
@@ -168,8 +179,15 @@ std::vector<ProduceRow> plan_produce(const ProduceOptions& o, std::function<void
       if (note) note("calibrating " + name + " (" + std::to_string(threads) + " threads, at most " +
                      human_duration(o.calibrate_s) + ")");
       try {
-        rate = calibrate(s, threads, o.calibrate_s);
+        const auto t0 = std::chrono::steady_clock::now();
+        double cpu_rate = 0;
+        rate = calibrate(s, threads, o.calibrate_s, cpu_rate);
         r.estimate_from = "calibration";
+        if (note)  // a busy machine: wall well above CPU per thread (the estimate keeps the wall rate)
+          note("  " + output::number(rate, 3) + " s wall per simulated min, " + output::number(cpu_rate, 3) +
+               " s CPU per thread (calibration took " +
+               human_duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) +
+               " with the setup" + (rate > 1.5 * cpu_rate ? "; the machine is busy" : "") + ")");
       } catch (const std::exception& e) {  // the real run will fail and say why
         if (note) note(name + ": calibration failed: " + e.what());
       }

@@ -31,7 +31,7 @@ std::string html_escape(const std::string& s);
 // The page's text (gallery_html.cpp).
 std::string gallery_html(const std::vector<GalleryEntry>& entries);
 
-// Writes DIR/index.html; returns the number of produced movies on it. Throws std::runtime_error
+// Writes DIR/index.html; returns the number of produced movies on it. Throws std::invalid_argument
 // naming DIR when it is not a folder.
 int write_gallery(const std::string& dir);
 
