@@ -33,6 +33,10 @@ int do_produce(ProduceOptions o, bool dry_run) {
   install_interrupt_handler();
   o.stop = [] { return interrupted(); };
   std::vector<ProduceRow> rows = plan_produce(o, say);
+  if (interrupted()) {
+    std::fprintf(stderr, "myxo produce: interrupted while planning; nothing run\n");
+    return interrupt_exit_code();
+  }
   double total = 0;
   say("produce: " + std::to_string(rows.size()) + " movie(s) into " + o.out_dir + ", " + std::to_string(o.jobs) +
       " at once:");

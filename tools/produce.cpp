@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <thread>
 
@@ -123,7 +124,7 @@ double cpu_seconds() {
 }
 
 // Also sets cpu_rate: CPU seconds per thread per simulated minute (what an idle machine's wall rate would be).
-double calibrate(Scenario s, int threads, double cap_s, double& cpu_rate) {
+double calibrate(Scenario s, int threads, double cap_s, const std::function<bool()>& user_stop, double& cpu_rate) {
   const double full_min = units::to_min(s.output.duration);
   const double cal_min = std::min(full_min, 2.0);
   apply_overrides(s, {"output.duration=" + output::number(cal_min, 17),
@@ -131,7 +132,10 @@ double calibrate(Scenario s, int threads, double cap_s, double& cpu_rate) {
   s.threads = threads;
   RunOptions opt;
   const auto t0 = std::chrono::steady_clock::now();
-  opt.stop = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > cap_s; };
+  opt.stop = [&] {
+    return (user_stop && user_stop()) ||
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > cap_s;
+  };
   const double c0 = cpu_seconds();
   const RunResult r = run_scenario(s, opt);
   const double sim_min = units::to_min(r.simulated);
@@ -147,6 +151,7 @@ std::vector<ProduceRow> plan_produce(const ProduceOptions& o, std::function<void
   const std::vector<std::string> names = select_scenarios(o.patterns);
   std::string first_error;
   for (const std::string& name : names) {
+    if (o.stop && o.stop()) break;  // Ctrl-C while planning: the rows so far
     ProduceRow r;
     r.name = name;
     r.chapter = chapter_of(name);
@@ -181,7 +186,7 @@ std::vector<ProduceRow> plan_produce(const ProduceOptions& o, std::function<void
       try {
         const auto t0 = std::chrono::steady_clock::now();
         double cpu_rate = 0;
-        rate = calibrate(s, threads, o.calibrate_s, cpu_rate);
+        rate = calibrate(s, threads, o.calibrate_s, o.stop, cpu_rate);
         r.estimate_from = "calibration";
         if (note)  // a busy machine: wall well above CPU per thread (the estimate keeps the wall rate)
           note("  " + output::number(rate, 3) + " s wall per simulated min, " + output::number(cpu_rate, 3) +
