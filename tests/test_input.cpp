@@ -110,3 +110,42 @@ TEST_CASE("input: CSV initial configurations: regular files only, byte order mar
   const std::string e = error_of([&] { read_cells_csv(wide); });
   CHECK(e == wide + ":2: x_um must be a finite number, got '" + std::string(80, '7') + "...'");
 }
+
+TEST_CASE("input: every malformed CSV in tests/data/bad_csv is refused naming its file and line") {
+  // The same files run through `myxo run` (exit 2) as tests/data/bad/csv-*.toml in the CTest cli.
+  const struct {
+    const char* file;
+    int line;
+    const char* problem;
+  } cases[] = {
+      {"header-missing", 1, "expected header 'cell,particle,x_um,y_um,direction', got '0,0,1,1,+1'"},
+      {"header-wrong-order", 1, "expected header"},
+      {"columns-4", 3, "expected 5 columns (cell,particle,x_um,y_um,direction), got 4"},
+      {"x-nan", 2, "x_um must be a finite number, got 'nan'"},
+      {"y-inf", 2, "y_um must be a finite number, got 'inf'"},
+      {"x-text", 2, "x_um must be a finite number, got '1.5x'"},
+      {"x-overflow", 3, "x_um must be a finite number, got '1e400'"},
+      {"x-far", 2, "x_um 1e12 is out of range; allowed: |x_um| <= 1e9 (1 km)"},
+      {"direction-zero", 2, "direction must be +1 or -1, got '0'"},
+      {"direction-mixed", 3, "cell 0: direction -1 differs from +1 given on line 2"},
+      {"cell-skipped", 4, "expected cell 1 (cells are numbered 0,1,2,... in order), got cell 2"},
+      {"cell-negative", 2, "cell must be a non-negative integer, got '-1'"},
+      {"particle-missing", 3, "cell 0: missing particle 1 (got particle 2"},
+      {"particle-repeated", 4, "cell 0: particle 1 repeated or out of order"},
+      {"inconsistent-N", 6, "cell 1 has more particles than cell 0 (N=2, inconsistent N)"},
+      {"header-only", 2, "no particle rows after the header"},
+      {"empty", 1, "empty file: expected header"},
+      {"binary", 1, "expected header"},
+  };
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(MYXO_SOURCE_DIR "/tests/data/bad_csv"))
+    n += entry.path().extension() == ".csv";
+  CHECK(n == static_cast<int>(std::size(cases)));  // a new file needs its row here
+  for (const auto& c : cases) {
+    const std::string p = std::string(MYXO_SOURCE_DIR "/tests/data/bad_csv/") + c.file + ".csv";
+    CAPTURE(p);
+    const std::string e = error_of([&] { read_cells_csv(p); });
+    CHECK(contains(e, p + ":" + std::to_string(c.line) + ": " + c.problem));
+    CHECK(e.find('\n') == std::string::npos);
+  }
+}

@@ -6,6 +6,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 # src/hdf5.* wraps the HDF5 C API (private); src/h5md_* is myxo's H5MD layout on top of it.
 add_library(myxo_io STATIC
   src/hdf5.cpp
+  src/hdf5_inspect.cpp
   src/h5md_layout.cpp
   src/h5md_writer.cpp
   src/h5md_reader.cpp

@@ -1,6 +1,7 @@
 // CSV initial configurations: cell,particle,x_um,y_um,direction (see docs/FORMAT.md).
 #include "myxo/csv_cells.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -66,6 +67,8 @@ CsvCells read_cells_csv(const std::string& path) {
     double v = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
       fail(line_no, std::string(column) + " must be a finite number, got '" + shown(s) + "'");
+    if (std::abs(v) > kMaxCsvCoordinateUm)
+      fail(line_no, std::string(column) + " " + shown(s) + " is out of range; allowed: |" + column + "| <= 1e9 (1 km)");
     return v;
   };
 
@@ -143,7 +146,7 @@ CsvCells read_cells_csv(const std::string& path) {
     last_row_line = line_no;
   }
   if (in.bad()) throw std::runtime_error(path + ": read error");
-  if (!header_seen) fail(line_no, std::string("empty file: expected header '") + kHeader + "'");
+  if (!header_seen) fail(std::max(line_no, 1), std::string("empty file: expected header '") + kHeader + "'");
   if (cell < 0) fail(line_no, "no particle rows after the header");
   finish_cell();
   out.cells = cell + 1;

@@ -187,6 +187,13 @@ Scenario convert(toml::table t, const std::string& origin, const std::string& ba
     schema::finish(s, given, base_dir);
   } catch (const KeyError& e) {
     fail(origin, e.key, e.what(), schema::allowed(e.key));
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // A derived parameter failed (fuzzing found cell.bending with cell.length < cell.width: the
+    // cantilever calibration does not deflect). The keys' own checks name the key; else one line.
+    check::all(s, origin);
+    throw ScenarioError(origin + ": the given keys give no valid model: " + e.what());
   }
   if (given.count("init.file")) t.at_path("init.file").as_string()->get() = s.init.file;  // self-contained record
   check::all(s, origin);

@@ -14,6 +14,7 @@
 
 namespace myxo {
 
+constexpr double kMaxCsvCoordinateUm = 1e9;  // |x_um|, |y_um| (1 km: far beyond any domain)
 constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t{1} << 30;  // 1 GiB: ~25 million particle rows
 
 struct CsvCells {

@@ -59,6 +59,19 @@ class TrajectoryWriter {
   std::unique_ptr<Impl> impl_;
 };
 
+// What TrajectoryReader accepts (docs/FORMAT.md "Reader limits"); a file outside them is
+// refused with "<path>: not an H5MD myxo trajectory: <dataset> ...; allowed: ...". Every value
+// read must be finite (times also strictly increasing), directions +1 or -1, clusters >= -1.
+struct TrajectoryLimits {
+  static constexpr int kMaxCells = 1000000;           // as the scenario key init.cells
+  static constexpr int kMaxN = 1000;                  // particles per cell (cell.particles: <= 100)
+  static constexpr double kMaxFrameBytes = 1 << 30;   // cells x N x 3 doubles read per frame
+  static constexpr long long kMaxFrames = 10000000;   // the scenario allows 10^6 frames per run
+  static constexpr double kMaxWidth = 1e-3;           // m
+  static constexpr double kMaxBox = 1.0;              // m, each edge
+  static constexpr double kMaxBoxPerWidth = 1e5;      // box edge / width (analysis grids scale with it)
+};
+
 class TrajectoryReader {
  public:
   // Throws std::runtime_error("<path>: not an H5MD myxo trajectory: ...") or "<path>: cannot open: ...".
