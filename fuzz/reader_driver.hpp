@@ -23,7 +23,7 @@ inline void read_all(const std::string& path) {
     const int n = r.frames();
     require(n >= 0 && r.times().size() == static_cast<size_t>(n) && r.steps().size() == static_cast<size_t>(n));
     for (int i : {0, n - 1}) {
-      if (i < 0) continue;
+      if (n == 0) break;  // read(0) of an empty file is out_of_range by contract
       const Frame f = r.read(i);
       require(f.position.size() == static_cast<size_t>(m.cells) * static_cast<size_t>(m.N) * static_cast<size_t>(m.dims));
       for (double x : f.position) require(std::isfinite(x));

@@ -15,7 +15,8 @@ packages=(
   nlohmann-json3-dev       # summary.json and analysis.json
   gnuplot-nox              # PNG plots of analysis time series
   ffmpeg                   # OpenCV's FFmpeg backend; ffprobe for checking movies
-  python3-mdanalysis python3-h5py  # CTest `mdanalysis`: trajectories must open in MDAnalysis's H5MD reader
+  python3-mdanalysis python3-h5py  # CTest `mdanalysis`; test_reader builds malformed trajectories with h5py
+  clang libclang-rt-14-dev libomp-14-dev  # scripts/test.sh's fuzz stage: libFuzzer, ASan/UBSan runtimes, OpenMP for clang
 )
 missing=()
 for p in "${packages[@]}"; do

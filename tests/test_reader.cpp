@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,6 +86,11 @@ std::string slurp(const std::string& p) {
   return s.str();
 }
 
+std::string slurp_binary(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 }  // namespace
 
 TEST_CASE("reader: the valid file every malformed one is made from reads completely") {
@@ -144,4 +150,31 @@ TEST_CASE("reader: myxo analyze refuses each malformed trajectory with one line,
     CHECK(contains(text, c.expect));
     CHECK(std::count(text.begin(), text.end(), '\n') == 1);
   }
+}
+
+TEST_CASE("reader: a truncated file keeps the frames whose storage is intact (D52)") {
+  Scratch tmp;
+  const std::string p = write_valid(tmp);
+  const TrajectoryReader whole(p);
+  const std::string bytes = slurp_binary(p);
+  for (size_t lost : {size_t{1}, size_t{100}, size_t{200}}) {
+    CAPTURE(lost);
+    const std::string cut = tmp("cut.h5");
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - lost);
+    const TrajectoryReader r(cut);
+    CHECK(r.frames() >= 1);
+    CHECK(r.frames() < 5);  // the last frame's chunks are at the end of the file
+    CHECK_FALSE(r.has_checkpoint());  // never resume from a truncated file
+    for (int i = 0; i < r.frames(); ++i) {
+      const Frame a = r.read(i), b = whole.read(i);
+      CHECK(a.position == b.position);
+      CHECK(a.velocity == b.velocity);
+      CHECK(a.direction == b.direction);
+      CHECK(a.time == b.time);
+    }
+  }
+  const std::string half = tmp("half.h5");
+  std::ofstream(half, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const std::string e = error_of([&] { read_everything(half); });
+  CHECK(contains(e, half + ": "));
 }

@@ -2,6 +2,7 @@
 // It trusts the file no further than its storage (docs/FORMAT.md "Reader limits"): the
 // parameters, every dataset's rank, type and extent are checked against each other and against
 // the allocated storage before anything is allocated, and every value read is checked.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -103,18 +104,26 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_un
   Impl& r = *impl_;
   r.ctx = h5md::make_ctx(path);
   h5::QuietErrors quiet;
-  r.file = h5::open_file(path, H5F_ACC_RDONLY, r.ctx);
+  // A truncated file (D52): opened from memory, padded with zeros to its stored end; only the
+  // frames whose storage lies wholly inside the real bytes count, and there is no checkpoint.
+  std::optional<h5::TruncatedImage> cut = h5::truncated_image(path, TrajectoryLimits::kMaxTruncatedBytes, r.ctx);
+  r.file = cut ? h5::open_image(cut->bytes, r.ctx) : h5::open_file(path, H5F_ACC_RDONLY, r.ctx);
+  if (cut) cut->bytes = {};
   r.fm = h5md::read_meta(r.file.get(), r.ctx);
   check_meta(r.fm.meta, r.ctx);
   r.el = h5md::open_elements(r.file.get(), r.fm, r.ctx);
   for (const h5md::Series* s : r.el.all()) check_series(*s, r.el.frames, r.ctx);
+  if (cut)
+    for (const h5md::Series* s : r.el.all())
+      for (const h5::Id* d : {&s->value, &s->step, &s->time})
+        r.el.frames = std::min(r.el.frames, h5::rows_before(*d, cut->real_size, r.ctx));
   if (r.el.frames > static_cast<hsize_t>(TrajectoryLimits::kMaxFrames))
     r.ctx.bad_format(std::to_string(r.el.frames) + " frames; allowed: at most " +
                      std::to_string(TrajectoryLimits::kMaxFrames));
   r.times = h5::read_column<double>(r.el.position.time, H5T_NATIVE_DOUBLE, r.el.frames, r.ctx);
   r.steps = h5::read_column<int64_t>(r.el.position.step, H5T_NATIVE_INT64, r.el.frames, r.ctx);
   check_times(r.times, r.steps, r.ctx);
-  r.ck = h5md::read_checkpoint(r.file.get(), r.fm.meta.cells, r.ctx);
+  if (!cut) r.ck = h5md::read_checkpoint(r.file.get(), r.fm.meta.cells, r.ctx);
   if (r.ck) r.ck_frame = h5md::find_frame(r.times, r.steps, r.el.frames, *r.ck);
   if (r.ck_frame < 0) r.ck.reset();
 }

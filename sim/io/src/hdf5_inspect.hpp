@@ -4,6 +4,11 @@
 // class of a dataset's element type. Private to myxo_io (hdf5.hpp is the general wrapper).
 #include <hdf5.h>
 
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "hdf5.hpp"
 
 namespace myxo::h5 {
@@ -17,5 +22,18 @@ hsize_t stored_rows(const Id& d, const Ctx& ctx);
 
 // H5T_INTEGER, H5T_FLOAT, H5T_STRING, ... of the dataset's stored element type.
 H5T_class_t type_class(const Id& d, const Ctx& ctx);
+
+// A truncated file: shorter than the end-of-file address its superblock stores (libhdf5 refuses
+// to open it). The file's bytes padded with zeros to that address, if at most `max_bytes`;
+// nullopt when the file is not truncated (or not HDF5).
+struct TruncatedImage {
+  std::vector<char> bytes;  // the padded image
+  uint64_t real_size = 0;   // bytes actually in the file: storage at or beyond is lost
+};
+std::optional<TruncatedImage> truncated_image(const std::string& path, uint64_t max_bytes, const Ctx& ctx);
+// Opens an image read-only in memory (core driver, no backing store).
+Id open_image(const std::vector<char>& image, const Ctx& ctx);
+// The leading rows of `d` whose storage lies wholly before byte `eof` of the file.
+hsize_t rows_before(const Id& d, uint64_t eof, const Ctx& ctx);
 
 }  // namespace myxo::h5

@@ -70,6 +70,7 @@ struct TrajectoryLimits {
   static constexpr double kMaxWidth = 1e-3;           // m
   static constexpr double kMaxBox = 1.0;              // m, each edge
   static constexpr double kMaxBoxPerWidth = 1e5;      // box edge / width (analysis grids scale with it)
+  static constexpr unsigned long long kMaxTruncatedBytes = 1ULL << 30;  // a truncated file is read into memory
 };
 
 class TrajectoryReader {
