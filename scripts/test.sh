@@ -21,7 +21,8 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 echo "== libFuzzer smoke (clang): the scenario, CSV and trajectory readers over their seed corpora"
 # fuzz/CMakeLists.txt: only the readers' libraries are built with clang, ASan and UBSan. Leak
-# detection is off for the trajectory targets: libhdf5 keeps freed blocks on its own free lists.
+# detection is off for the trajectory targets: libhdf5 keeps freed blocks on its own free lists
+# (docs/MODEL.md D50); a small quarantine makes the many large HDF5 blocks cheaper.
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_COMPILER=clang -DMYXO_FUZZ=ON >/dev/null
 cmake --build build-fuzz -j "$jobs" --target fuzz_scenario fuzz_csv fuzz_trajectory
@@ -30,7 +31,7 @@ for t in scenario csv trajectory; do
   work=$(mktemp -d)  # new inputs go here, not into the committed corpus
   leaks=1
   [ "$t" = trajectory ] && leaks=0
-  build-fuzz/fuzz/fuzz_$t -max_total_time=30 -timeout=60 -detect_leaks=$leaks -print_final_stats=1 \
+  ASAN_OPTIONS=quarantine_size_mb=16 build-fuzz/fuzz/fuzz_$t -max_total_time=30 -timeout=60 -detect_leaks=$leaks -print_final_stats=1 \
     -artifact_prefix="$work/" "$work" "fuzz/corpus/$t" 2>&1 | grep -E "^stat::number_of_executed_units|DONE|ERROR|SUMMARY" || true
   if ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* >/dev/null 2>&1; then
     echo "FAIL: fuzz_$t found an input that crashes, hangs or runs out of memory: $(ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* 2>/dev/null)"

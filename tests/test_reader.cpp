@@ -53,6 +53,14 @@ std::string write_valid(const Scratch& tmp) {
   return p;
 }
 
+// 4 GB of address space for `myxo analyze`, so that allocating the claimed frames fails loudly;
+// not under AddressSanitizer, which reserves terabytes of shadow address space.
+#if defined(__SANITIZE_ADDRESS__)
+const std::string kAddressLimit;
+#else
+const std::string kAddressLimit = "ulimit -v 4000000; ";
+#endif
+
 struct Case {
   std::string file, expect;
 };
@@ -132,8 +140,7 @@ TEST_CASE("reader: myxo analyze refuses each malformed trajectory with one line,
   for (const Case& c : cases) {
     CAPTURE(c.file);
     const std::string err = tmp("err.txt");
-    // 4 GB of address space: the claimed 10^8 and 2^40 frames must not be allocated (issue 15).
-    const std::string cmd = "ulimit -v 4000000; " + myxo + " analyze '" + c.file + "' --no-plots --out '" + tmp("an") +
+    const std::string cmd = kAddressLimit + myxo + " analyze '" + c.file + "' --no-plots --out '" + tmp("an") +
                             "' > /dev/null 2> '" + err + "'";
     const int rc = std::system(cmd.c_str());
     REQUIRE(WIFEXITED(rc));
