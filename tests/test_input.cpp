@@ -149,3 +149,18 @@ TEST_CASE("input: every malformed CSV in tests/data/bad_csv is refused naming it
     CHECK(e.find('\n') == std::string::npos);
   }
 }
+
+TEST_CASE("input: a derived parameter that fails is a scenario error naming the key (found by fuzz_scenario)") {
+  // cell.bending is calibrated on the cell's geometry before the cross-key checks ran: a cell
+  // wider than long threw a bare std::runtime_error("calibrate_bending: ...") and exited 1.
+  const std::string e = error_of([] {
+    try {
+      parse_scenario("[cell]\nlength = 2\nwidth = 5.2\nparticles = 10\nbending = 1.2e-23\n", "fat.toml");
+    } catch (const ScenarioError&) {
+      throw;
+    } catch (const std::exception& other) {
+      throw std::logic_error(std::string("not a ScenarioError: ") + other.what());
+    }
+  });
+  CHECK(e == "fat.toml: cell.length: 2 is out of range; allowed: > 0 um (more than cell.width)");
+}
