@@ -180,6 +180,15 @@ TEST_CASE("reader: a truncated file keeps the frames whose storage is intact (D5
       CHECK(a.time == b.time);
     }
   }
+  // A small file whose superblock claims 512 MiB is no cut-off tail: refused, nothing allocated
+  // (fuzz_trajectory_raw found a 75 KB file claiming 1 GiB that made the reader take 2 GiB).
+  std::string claims = bytes;
+  const uint64_t eoa = uint64_t{1} << 29;
+  for (int i = 0; i < 8; ++i) claims[40 + static_cast<size_t>(i)] = static_cast<char>(eoa >> (8 * i) & 0xff);
+  const std::string big = tmp("claims-512MiB.h5");
+  std::ofstream(big, std::ios::binary) << claims;
+  CHECK(contains(error_of([&] { read_everything(big); }),
+                 big + ": truncated file (" + std::to_string(bytes.size()) + " of 536870912 bytes)"));
   const std::string half = tmp("half.h5");
   std::ofstream(half, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   const std::string e = error_of([&] { read_everything(half); });

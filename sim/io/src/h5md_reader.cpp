@@ -106,7 +106,8 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_un
   h5::QuietErrors quiet;
   // A truncated file (D52): opened from memory, padded with zeros to its stored end; only the
   // frames whose storage lies wholly inside the real bytes count, and there is no checkpoint.
-  std::optional<h5::TruncatedImage> cut = h5::truncated_image(path, TrajectoryLimits::kMaxTruncatedBytes, r.ctx);
+  std::optional<h5::TruncatedImage> cut = h5::truncated_image(path, TrajectoryLimits::kMaxTruncatedBytes,
+                                                                   TrajectoryLimits::kMaxTruncatedLost, r.ctx);
   r.file = cut ? h5::open_image(cut->bytes, r.ctx) : h5::open_file(path, H5F_ACC_RDONLY, r.ctx);
   if (cut) cut->bytes = {};
   r.fm = h5md::read_meta(r.file.get(), r.ctx);

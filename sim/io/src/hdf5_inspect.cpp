@@ -41,7 +41,8 @@ H5T_class_t type_class(const Id& d, const Ctx& ctx) {
   return H5Tget_class(type.get());
 }
 
-std::optional<TruncatedImage> truncated_image(const std::string& path, uint64_t max_bytes, const Ctx& ctx) {
+std::optional<TruncatedImage> truncated_image(const std::string& path, uint64_t max_bytes, uint64_t max_lost,
+                                              const Ctx& ctx) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;  // a FIFO would block
   std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -60,10 +61,12 @@ std::optional<TruncatedImage> truncated_image(const std::string& path, uint64_t 
   uint64_t eoa = 0;
   for (int i = 7; i >= 0; --i) eoa = eoa << 8 | sb[base + 2 * 8 + static_cast<size_t>(i)];
   if (eoa <= size) return std::nullopt;
-  if (eoa > max_bytes)
+  // A cut-off tail is what a full disk or a short copy leaves; a small file whose superblock
+  // claims far more (fuzzing found 75 KB claiming 1 GiB: 2 GiB allocated) is refused.
+  if (eoa > max_bytes || eoa - size > max_lost)
     ctx.fail("truncated file (" + std::to_string(size) + " of " + std::to_string(eoa) +
              " bytes); reading its intact frames needs it in memory, allowed: at most " + std::to_string(max_bytes) +
-             " bytes");
+             " bytes with at most " + std::to_string(max_lost) + " lost");
   TruncatedImage t;
   t.real_size = size;
   t.bytes.assign(eoa, 0);

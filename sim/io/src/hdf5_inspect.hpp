@@ -24,13 +24,14 @@ hsize_t stored_rows(const Id& d, const Ctx& ctx);
 H5T_class_t type_class(const Id& d, const Ctx& ctx);
 
 // A truncated file: shorter than the end-of-file address its superblock stores (libhdf5 refuses
-// to open it). The file's bytes padded with zeros to that address, if at most `max_bytes`;
-// nullopt when the file is not truncated (or not HDF5).
+// to open it). The file's bytes padded with zeros to that address, if at most `max_bytes` in
+// all and at most `max_lost` missing (else an error); nullopt when not truncated (or not HDF5).
 struct TruncatedImage {
   std::vector<char> bytes;  // the padded image
   uint64_t real_size = 0;   // bytes actually in the file: storage at or beyond is lost
 };
-std::optional<TruncatedImage> truncated_image(const std::string& path, uint64_t max_bytes, const Ctx& ctx);
+std::optional<TruncatedImage> truncated_image(const std::string& path, uint64_t max_bytes, uint64_t max_lost,
+                                              const Ctx& ctx);
 // Opens an image read-only in memory (core driver, no backing store).
 Id open_image(const std::vector<char>& image, const Ctx& ctx);
 // The leading rows of `d` whose storage lies wholly before byte `eof` of the file.

@@ -70,7 +70,10 @@ struct TrajectoryLimits {
   static constexpr double kMaxWidth = 1e-3;           // m
   static constexpr double kMaxBox = 1.0;              // m, each edge
   static constexpr double kMaxBoxPerWidth = 1e5;      // box edge / width (analysis grids scale with it)
-  static constexpr unsigned long long kMaxTruncatedBytes = 1ULL << 30;  // a truncated file is read into memory
+  // A truncated file is read into memory (HDF5 copies it twice more): at most 256 MiB, of which
+  // at most 64 MiB lost.
+  static constexpr unsigned long long kMaxTruncatedBytes = 1ULL << 28;
+  static constexpr unsigned long long kMaxTruncatedLost = 1ULL << 26;
 };
 
 class TrajectoryReader {
