@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "produce_command.hpp"
+#include "myxo/input_file.hpp"
 #include "myxo/scenario.hpp"
 
 namespace {
@@ -172,6 +173,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "myxo: %s\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "myxo: %s\n", e.what());
+    return 2;
+  } catch (const myxo::InputError& e) {  // e.g. a malformed trajectory (docs/FORMAT.md "Reader limits")
     std::fprintf(stderr, "myxo: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

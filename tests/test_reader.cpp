@@ -149,7 +149,7 @@ TEST_CASE("reader: myxo analyze refuses each malformed trajectory with one line,
       CHECK(code == 0);
       continue;
     }
-    CHECK((code == 1 || code == 2));  // the CLI's exit status for a refused input file (not a signal: 128+)
+    CHECK(code == 2);  // a refused input file (myxo::InputError), like a bad scenario; not 1, not a signal
     const std::string text = slurp(err);
     CAPTURE(code);
     CAPTURE(text);

@@ -1,6 +1,8 @@
 // The HDF5 C API wrapper of myxo_io (see hdf5.hpp).
 #include "hdf5.hpp"
 
+#include "myxo/input_file.hpp"
+
 #include <fcntl.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -49,7 +51,9 @@ void Ctx::fail(const std::string& what) const {
 void Ctx::fail_h5(const std::string& what) const { fail(what + ": " + message()); }
 void Ctx::bad_format(const std::string& what) const {
   H5Eclear2(H5E_DEFAULT);
-  fail(bad_format_prefix + ": " + what);
+  std::string line = path + ": " + bad_format_prefix + ": " + what;
+  std::replace(line.begin(), line.end(), '\n', ' ');
+  throw InputError(line);  // readable HDF5, wrong content: the user's file, exit 2
 }
 
 namespace {

@@ -5,7 +5,17 @@
 #include <sys/stat.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+
+namespace myxo {
+// An input file refused for its content ("<path>: <what>"): the CLI's exit status 2, like a bad
+// scenario. Failures of the machine (a read error, a full disk) stay std::runtime_error (exit 1).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+}  // namespace myxo
 
 namespace myxo::input_file {
 
