@@ -16,6 +16,7 @@
 #include "myxo/output.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/precision.hpp"
+#include "myxo/produce.hpp"
 #include "myxo/render.hpp"
 #include "myxo/run_lock.hpp"
 #include "myxo/sweep.hpp"
@@ -354,20 +355,7 @@ int cmd_list() {
   for (const auto& e : fs::directory_iterator(scenarios_dir()))
     if (e.path().extension() == ".toml") files.push_back(e.path());
   // Natural order: movie-2.9 before movie-2.10.
-  auto key = [](const fs::path& p) {
-    std::string s = p.stem().string(), out;
-    for (size_t i = 0; i < s.size();) {
-      if (std::isdigit(static_cast<unsigned char>(s[i]))) {
-        size_t j = i;
-        while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
-        out += std::string(8 - std::min<size_t>(8, j - i), '0') + s.substr(i, j - i);
-        i = j;
-      } else {
-        out += s[i++];
-      }
-    }
-    return out;
-  };
+  auto key = [](const fs::path& p) { return natural_key(p.stem().string()); };
   std::sort(files.begin(), files.end(), [&](const fs::path& x, const fs::path& y) { return key(x) < key(y); });
   for (const auto& f : files) {
     try {

@@ -13,23 +13,12 @@
 #include "myxo/pipeline.hpp"
 #include "myxo/scenario.hpp"
 #include "myxo/simulation.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
+using myxo::test::follower_and_leader;
 
 namespace {
-
-// Two straight cells heading +x (k^e = +1): the follower's head (particle 0) `gap` beyond W behind
-// the leader's tail (its particle N-1).
-Population follower_and_leader(const CellParams& c, double gap) {
-  Population p;
-  p.resize(2, c.N);
-  const double l0 = c.l0();
-  for (int i = 0; i < c.N; ++i) {
-    p.r.row(i) = Eigen::RowVector2d(-i * l0, 0);
-    p.r.row(c.N + i) = Eigen::RowVector2d(c.W + gap + (c.N - 1 - i) * l0, 0);
-  }
-  return p;
-}
 
 ModelParams suppressing(bool on = true) {
   ModelParams m;

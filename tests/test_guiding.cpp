@@ -9,23 +9,12 @@
 #include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/scenario.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
+using myxo::test::follower_and_leader;
 
 namespace {
-
-// Two straight cells on the x axis heading +x (k^e = +1: particle 0 leads): the leader's tail
-// (its particle N-1) lies `gap` beyond W ahead of the follower's head (particle 0).
-Population follower_and_leader(const CellParams& c, double gap) {
-  Population p;
-  p.resize(2, c.N);
-  const double l0 = c.l0();
-  for (int i = 0; i < c.N; ++i) {
-    p.r.row(i) = Eigen::RowVector2d(-i * l0, 0);                                      // follower
-    p.r.row(c.N + i) = Eigen::RowVector2d(c.W + gap + (c.N - 1 - i) * l0, 0);          // leader
-  }
-  return p;
-}
 
 // The same, with the leader moved sideways so that its tail particle lies at distance W + gap from
 // the follower's head in the direction `angle` (rad) from the x axis: the pull has a normal part.

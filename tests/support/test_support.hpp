@@ -11,6 +11,7 @@
 
 #include "myxo/frame.hpp"
 #include "myxo/params.hpp"
+#include "myxo/population.hpp"
 
 namespace myxo::test {
 
@@ -61,5 +62,18 @@ struct Scratch {
   }
   std::string operator()(const std::string& name) const { return (dir / name).string(); }
 };
+
+// Two straight cells on the x axis heading +x (k^e = +1: particle 0 leads): the leader's tail
+// (its particle N-1) lies `gap` beyond W ahead of the follower's head (particle 0). Guiding tests.
+inline Population follower_and_leader(const CellParams& c, double gap) {
+  Population p;
+  p.resize(2, c.N);
+  const double l0 = c.l0();
+  for (int i = 0; i < c.N; ++i) {
+    p.r.row(i) = Eigen::RowVector2d(-i * l0, 0);                              // follower
+    p.r.row(c.N + i) = Eigen::RowVector2d(c.W + gap + (c.N - 1 - i) * l0, 0);  // leader
+  }
+  return p;
+}
 
 }  // namespace myxo::test
