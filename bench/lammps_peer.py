@@ -13,8 +13,11 @@ scenario's density), this script turns it into a LAMMPS data file and deck:
     (LAMMPS's harmonic energies are K x^2, myxo's (1/2) k x^2);
   - contacts: the linear force k^c (W - r) between beads closer than W, tabulated (pair_style
     table), 1-2, 1-3 and 1-4 neighbours along a cell excluded (special_bonds lj 0 0 0);
-  - engine: F^e / N per bead along the cell's current head - tail axis (reduce/chunk over the
-    molecule, chunk/spread/atom back to its beads, fix addforce);
+  - engine: F^e / N per bead along the cell's head - tail axis (reduce/chunk over the molecule,
+    chunk/spread/atom back to its beads, fix addforce), the axis refreshed every 50 steps
+    (--axis-every; 0.24 s, in which a cell glides 0.016 um): evaluating the atom-style variables
+    every step made them 81% of LAMMPS's time (173 ns per bead-step instead of 57), which an
+    expert user would not accept;
   - drag: isotropic zeta^t per bead through fix nve + fix viscous zeta^t with mass zeta^t dt: the
     velocity-Verlet half kicks then give v = F / zeta^t and x += dt F / zeta^t, exactly overdamped
     forward Euler (after a first half step); dt = 4.8 ms, the largest step stable for these
@@ -100,7 +103,7 @@ def write_lammps_inputs(d, traj, summary):
             "zeta": c["zeta_t"], "particles": len(atoms)}
 
 
-def deck(p, steps, dt):
+def deck(p, steps, dt, axis_every):
     # Atoms outside the box at read time: the data file holds unwrapped chains.
     return f"""units si
 dimension 2
@@ -126,7 +129,10 @@ compute hts all chunk/spread/atom cc c_ht[1] c_ht[2]
 variable len atom sqrt(c_hts[1]^2+c_hts[2]^2)
 variable fx atom {p['F_bead']:.17g}*c_hts[1]/v_len
 variable fy atom {p['F_bead']:.17g}*c_hts[2]/v_len
-fix engine all addforce v_fx v_fy 0.0
+fix eng all store/state {axis_every} v_fx v_fy
+variable ex atom f_eng[1]
+variable ey atom f_eng[2]
+fix engine all addforce v_ex v_ey 0.0
 mass 1 {p['zeta'] * dt:.17g}
 fix move all nve
 fix drag all viscous {p['zeta']:.17g}
@@ -137,9 +143,9 @@ run {steps}
 """
 
 
-def lammps(d, p, steps, dt, ranks, lmp):
+def lammps(d, p, steps, dt, ranks, lmp, axis_every):
     with open(os.path.join(d, "in.cells"), "w") as f:
-        f.write(deck(p, steps, dt))
+        f.write(deck(p, steps, dt, axis_every))
     cmd = [lmp, "-log", "none", "-echo", "none", "-in", "in.cells"]
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
@@ -165,6 +171,8 @@ def main():
     ap.add_argument("--minutes", type=float, default=1.0, help="simulated minutes of the 2-core runs")
     ap.add_argument("--force-seconds", type=float, default=6.0, help="simulated seconds of the 1-core force runs")
     ap.add_argument("--dt", type=float, default=4.8e-3, help="LAMMPS's time step (s)")
+    ap.add_argument("--axis-every", type=int, default=50,
+                    help="LAMMPS steps between updates of the engine's axis (atom-style variables are slow)")
     ap.add_argument("--repeat", type=int, default=3, help="interleaved rounds; medians are printed")
     ap.add_argument("--myxo-set", action="append", default=[], help="extra --set for myxo, e.g. solver.atol=1e-9")
     ap.add_argument("--keep", help="keep the work folder here")
@@ -182,11 +190,11 @@ def main():
         lf, mf, l2, m2 = [], [], [], []
         for _ in range(args.repeat):
             steps = max(10, int(round(args.force_seconds / args.dt)))
-            lf.append(lammps(d, p, steps, args.dt, 1, args.lmp)["ns_per_bead_step"])
+            lf.append(lammps(d, p, steps, args.dt, 1, args.lmp, args.axis_every)["ns_per_bead_step"])
             s = myxo_run(args, os.path.join(d, "force"), cells, args.force_seconds / 60, 1)
             mf.append(s["timing"]["wall_s"] / (s["counts"]["rhs_evaluations"] * p["particles"]) * 1e9)
             steps = max(10, int(round(args.minutes * 60 / args.dt)))
-            l2.append(lammps(d, p, steps, args.dt, 2, args.lmp)["sim_per_wall"])
+            l2.append(lammps(d, p, steps, args.dt, 2, args.lmp, args.axis_every)["sim_per_wall"])
             s = myxo_run(args, os.path.join(d, "rate"), cells, args.minutes, 2)
             m2.append(s["timing"]["simulated_s"] / s["timing"]["wall_s"])
         print(f"{cells:5d}  {median(lf):13.1f}  {median(mf):15.1f}  {median(lf) / median(mf):10.2f}x"
