@@ -31,6 +31,14 @@ status() { sed -n 's/^  "status": "\(.*\)",$/\1/p' "$1/summary.json" 2>/dev/null
 has_h5py=0
 "$py" -c 'import h5py' 2>/dev/null && has_h5py=1
 frames() { "$py" -c 'import h5py,sys; print(h5py.File(sys.argv[1], "r")["particles/cells/position/time"].shape[0])' "$1" 2>/dev/null; }
+# on_grid FILE INTERVAL_S TOTAL: "yes" when the file's frames are exactly the frame times 0, I, 2I, ...
+# and fewer than TOTAL (a stopped run keeps whole intervals only, whenever the signal came).
+on_grid() { "$py" -c '
+import h5py, sys
+t = h5py.File(sys.argv[1], "r")["particles/cells/position/time"][()]
+dt, total = float(sys.argv[2]), int(sys.argv[3])
+ok = 0 < len(t) < total and all(abs(x - k * dt) <= 1e-9 * dt for k, x in enumerate(t))
+print("yes" if ok else "no: %d frames at %s s" % (len(t), list(t)))' "$@" 2>&1; }
 digest() {  # sha256 of every frame's positions, directions and times
   "$py" -c '
 import h5py, hashlib, sys
@@ -76,11 +84,14 @@ if [ $root -eq 1 ]; then
 fi
 
 # ---- 2. signals: a stop at the next step, exit 143/130, --resume bit for bit
-sig=(demo --threads 1 --set output.duration=1.2 --set output.frame_interval=0.6)
+# 3.6 simulated min take 5 s of wall time on an idle 2-core machine, 15 s loaded: a signal sent 1 s
+# after frame 0 always comes before the end.
+sig=(demo --threads 1 --set output.duration=3.6 --set output.frame_interval=1.2)
 "$myxo" run "${sig[@]}" --out "$dir/whole" >/dev/null 2>&1
 check "uninterrupted run completes" test "$(status "$dir/whole")" = complete
-# start_then SIGNAL OUT: start the run, send SIGNAL 1 s after frame 0 (mid-interval: an interval
-# takes 2-3 s), print the exit code and the milliseconds from the signal to the exit.
+# start_then SIGNAL OUT: start the run, send SIGNAL 1 s after frame 0 (an interval takes 1.7-5 s of
+# wall time here, so the signal may come after frame 1: the checks below hold either way), print
+# the exit code and the milliseconds from the signal to the exit.
 start_then() {
   local t0 t1 rc
   "$myxo" run "${sig[@]}" --out "$2" >/dev/null 2>&1 &
@@ -92,10 +103,12 @@ start_then() {
 }
 read -r rc ms <<<"$(start_then TERM "$dir/term")"
 check "SIGTERM: exit 143 (got $rc)" test "$rc" -eq 143
-check "SIGTERM: stopped within 1 s ($ms ms), mid-interval" test "$ms" -lt 1000
+check "SIGTERM: stopped within 1 s ($ms ms)" test "$ms" -lt 1000
 check "SIGTERM: summary says \"interrupted\"" test "$(status "$dir/term")" = interrupted
 if [ $has_h5py -eq 1 ]; then
-  check "SIGTERM: the trajectory ends with frame 0 (the partial interval dropped)" test "$(frames "$dir/term/trajectory.h5")" = 1
+  # 4 frames (0, 1.2, 2.4, 3.6 min) when complete: a stopped run holds whole intervals, none partial
+  check "SIGTERM: only whole frame intervals kept (the partial one dropped): $(on_grid "$dir/term/trajectory.h5" 72 4)" \
+    test "$(on_grid "$dir/term/trajectory.h5" 72 4)" = yes
 fi
 check "SIGTERM: --resume completes" "$myxo" run "${sig[@]}" --out "$dir/term" --resume
 if [ $has_h5py -eq 1 ]; then
@@ -120,7 +133,7 @@ check "movie + SIGTERM: the .mp4 decodes all ${want:-?} frames it says it holds 
   test -n "$want" -a "${got:-x}" = "${want:-y}"
 
 # myxo sweep: its runs stop at the next step.
-printf 'scenario = "demo"\nseeds = [1, 2]\nparallel = 2\nset = ["output.duration=1.2", "output.frame_interval=0.6"]\n' > "$dir/sweep.toml"
+printf 'scenario = "demo"\nseeds = [1, 2]\nparallel = 2\nset = ["output.duration=3.6", "output.frame_interval=1.2"]\n' > "$dir/sweep.toml"
 "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep" >/dev/null 2>&1 &
 pid=$!
 for _ in $(seq 100); do compgen -G "$dir/sweep/*/summary.json" >/dev/null && break; sleep 0.1; done
