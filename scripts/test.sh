@@ -15,7 +15,7 @@ echo "== AddressSanitizer + UBSan build"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMYXO_WERROR=ON -DMYXO_SANITIZE=ON >/dev/null
 cmake --build build-asan -j "$jobs"
 # OSMesa (llvmpipe) keeps allocations it never frees; only libOSMesa is suppressed (tests/lsan.supp).
-export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"  # no "Suppressions used" footer after a one-line error
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 (cd build-asan && ctest --output-on-failure --timeout 600 -j "$jobs")
 
