@@ -17,7 +17,7 @@ packages=(
   ffmpeg                   # OpenCV's FFmpeg backend; ffprobe for checking movies
   python3-mdanalysis python3-h5py  # CTest `mdanalysis`; test_reader builds malformed trajectories with h5py
   clang libclang-rt-14-dev libomp-14-dev  # scripts/test.sh's fuzz stage: libFuzzer, ASan/UBSan runtimes, OpenMP for clang
-  chromium                 # CTest `gallery`: the gallery page opened in headless Chromium (videos load, no broken resource)
+  chromium python3-pil     # CTest `gallery`: the page opened in headless Chromium; Pillow reads its screenshot
 )
 missing=()
 for p in "${packages[@]}"; do
