@@ -24,14 +24,12 @@
 #include "myxo/init.hpp"
 #include "myxo/simulation.hpp"
 
+#include "bench_support.hpp"
+
 using namespace myxo;
+using myxo::bench::median;
 
 namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 struct Scene {
   std::string name;
   ModelParams model;

@@ -25,21 +25,13 @@
 #include "myxo/model.hpp"
 #include "myxo/simulation.hpp"
 
+#include "bench_support.hpp"
+
 using namespace myxo;
+using myxo::bench::median;
+using myxo::bench::chapter2;
 
 namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-ModelParams chapter2(int cells) {
-  ModelParams m;  // Table 2.1 defaults, rigid k^a = 1e-15 N*m
-  m.domain.periodic = true;
-  m.domain.side = std::sqrt(cells / 5e10);  // 5e6 cm^-2
-  return m;
-}
-
 // Median wall ns per particle per evaluation of Model::velocity at r.
 double cost(Model& model, const Population& pop, const Positions& r, int evals, int repeats, int threads) {
   omp_set_num_threads(threads);

@@ -14,6 +14,10 @@
 #include "myxo/render.hpp"
 #include "myxo/render_testing.hpp"
 
+#include "bench_support.hpp"
+
+using myxo::bench::median;
+
 using namespace myxo::render;
 using Clock = std::chrono::steady_clock;
 
@@ -22,11 +26,6 @@ static double cpu_ms() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-static double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 int main(int argc, char** argv) {

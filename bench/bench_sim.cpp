@@ -13,21 +13,11 @@
 #include "myxo/init.hpp"
 #include "myxo/simulation.hpp"
 
+#include "bench_support.hpp"
+
 using namespace myxo;
-
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-ModelParams chapter2(int cells) {
-  ModelParams m;  // Table 2.1 defaults, rigid k^a = 1e-15 N*m
-  m.domain.periodic = true;
-  m.domain.side = std::sqrt(cells / 5e10);  // 5e6 cm^-2
-  return m;
-}
-}  // namespace
+using myxo::bench::median;
+using myxo::bench::chapter2;
 
 int main(int argc, char** argv) {
   int repeats = argc > 1 ? std::atoi(argv[1]) : 3;

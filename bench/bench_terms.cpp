@@ -28,14 +28,12 @@
 #include "myxo/model.hpp"
 #include "myxo/simulation.hpp"
 
+#include "bench_support.hpp"
+
 using namespace myxo;
+using myxo::bench::median;
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 ModelParams plain(int cells) {
   ModelParams m;  // Table 2.1: distributed engine, k^a = 1e-15 N*m, Chapter 2 tangent
