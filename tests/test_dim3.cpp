@@ -17,8 +17,10 @@
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/rng.hpp"
 #include "myxo/simulation.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
+using myxo::test::open_plane;
 
 namespace {
 constexpr double um = 1e-6;
@@ -35,14 +37,6 @@ Population lift(const Population& p2, double z0, Rng* jitter = nullptr, double d
   return p3;
 }
 
-ModelParams free_cell(const char* integrator) {
-  ModelParams m;
-  m.domain.periodic = false;
-  m.reversal.enabled = false;
-  m.solver.integrator = integrator;
-  return m;
-}
-
 double bend_energy(const AngularSpring& as, const Population& pop, const Positions& r) {
   BodyAxes ax;
   return *as.energy(ForceContext{pop, r, ax, nullptr}, 0, pop.cells());
@@ -53,7 +47,7 @@ TEST_CASE("a 3D cell on a plane (z = 0.25 um) has the 2D cell's x, y trajectory 
   for (const char* integ : {"dopri5", "rosenbrock"}) {
     const std::string name = integ;
     CAPTURE(name);
-    const ModelParams m = free_cell(integ);
+    const ModelParams m = open_plane(integ);
     const Population p2 = init::straight(m.cell, 0.5, 0.3);  // bent tail: springs and engine all act
     Simulation s2(m, p2, 1, 1), s3(m, lift(p2, 0.25 * um), 1, 1);
     s2.advance_to(20.0);

@@ -14,6 +14,7 @@
 #include "myxo/rosenbrock.hpp"
 #include "myxo/simulation.hpp"
 #include "myxo/step_controller.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
 
@@ -71,11 +72,8 @@ struct ModelSystem final : OdeSystem {
 };
 
 ModelParams single_cell(double k_a, const char* integrator, double atol) {
-  ModelParams m;
+  ModelParams m = myxo::test::open_plane(integrator);
   m.cell.k_a = k_a;
-  m.domain.periodic = false;
-  m.reversal.enabled = false;
-  m.solver.integrator = integrator;
   m.solver.atol = atol;
   return m;
 }

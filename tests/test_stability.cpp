@@ -38,6 +38,7 @@
 #include "support/test_support.hpp"
 
 using namespace myxo;
+using myxo::test::open_plane;
 
 namespace {
 
@@ -66,15 +67,6 @@ Population collision(const CellParams& cell, double angle, double gap) {
   // Leading particle below the middle of cell 0, `gap` away, heading up-and-along at `angle`.
   put_cell(pop, 1, cell, Eigen::Vector2d(mid, 0) - gap * Eigen::Vector2d(0, 1), angle);
   return pop;
-}
-
-// Open plane, no reversals: nothing but the model's forces.
-ModelParams base(const char* integrator) {
-  ModelParams m;
-  m.domain.periodic = false;
-  m.reversal.enabled = false;
-  m.solver.integrator = integrator;
-  return m;
 }
 
 struct Watch {
@@ -189,8 +181,6 @@ void run_both(const std::string& name, Params&& make_params, Start&& make_start,
   run_with({"dopri5", "rosenbrock"}, name, make_params, make_start, t_end, settle, recover);
 }
 
-ModelParams plain(const char* integ) { return base(integ); }
-
 // Two cells side by side, parallel, 0.3 W apart (depth 0.7 W), shifted by 0.3 l0 along their axis.
 Population side_by_side(const ModelParams& m) {
   Population pop = cells(2, m.cell);
@@ -226,7 +216,7 @@ Population single(const ModelParams& m) { return init::straight(m.cell, 0.01, 0.
 TEST_CASE("stability: stiff angular springs k^a = 1e-14 and 1e-13 N*m, a 60-degree collision") {
   for (double ka : {1e-14, 1e-13}) {
     auto params = [&](const char* integ) {
-      ModelParams m = base(integ);
+      ModelParams m = open_plane(integ);
       m.cell.k_a = ka;
       return m;
     };
@@ -239,14 +229,14 @@ TEST_CASE("stability: stiff angular springs k^a = 1e-14 and 1e-13 N*m, a 60-degr
 
 TEST_CASE("stability: stiff contacts k^c = 5e-2 N/m, 60-degree and head-on collisions (also at 1000 pN)") {
   auto params = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.k_c = 5e-2;
     return m;
   };
   run_both("k^c 5e-2, 60 degrees", params, oblique, 5.0);  // touching from ~1.7 s
   run_both("k^c 5e-2, head-on", params, head_on, 5.0);     // touching from ~0.8 s
   auto strong = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.k_c = 5e-2;
     m.cell.F_e = 1000e-12;
     return m;
@@ -256,7 +246,7 @@ TEST_CASE("stability: stiff contacts k^c = 5e-2 N/m, 60-degree and head-on colli
 
 TEST_CASE("stability: lateral restriction with drag ratio 1e6 (Chapter 3), a 60-degree collision") {
   auto params = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.rules = Rules::Chapter3;
     m.restriction.enabled = true;
     m.restriction.drag_ratio = 1e6;
@@ -268,7 +258,7 @@ TEST_CASE("stability: lateral restriction with drag ratio 1e6 (Chapter 3), a 60-
 TEST_CASE("stability: engine force 1000 pN (distributed and rear), a free cell and a 60-degree collision") {
   for (EngineKind engine : {EngineKind::Distributed, EngineKind::Rear}) {
     auto params = [&](const char* integ) {
-      ModelParams m = base(integ);
+      ModelParams m = open_plane(integ);
       m.cell.F_e = 1000e-12;
       m.cell.engine = engine;
       return m;
@@ -285,7 +275,7 @@ TEST_CASE("stability: engine force 1000 pN (distributed and rear), a free cell a
 TEST_CASE("stability: 1000 pN head-on with the thesis's k^c (known finding: contact too soft)" *
           doctest::should_fail()) {
   auto params = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.F_e = 1000e-12;
     return m;
   };
@@ -294,7 +284,7 @@ TEST_CASE("stability: 1000 pN head-on with the thesis's k^c (known finding: cont
 
 TEST_CASE("stability: N = 2 rods, free and colliding") {
   auto params = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.N = 2;
     return m;
   };
@@ -309,7 +299,7 @@ TEST_CASE("stability: N = 2 rods, free and colliding") {
 // than same_cell_gap apart, limiter reach min(W, l0).
 TEST_CASE("stability: N = 30, free and colliding") {
   auto params = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.N = 30;
     return m;
   };
@@ -321,9 +311,9 @@ TEST_CASE("stability: N = 30, free and colliding") {
 
 TEST_CASE("stability: cells placed overlapping (side by side 0.3 W apart; crossing at 90 degrees)") {
   // dopri5 with the thesis rule; both integrators with contacts.parallel = "interval".
-  run_with({"dopri5"}, "overlap side by side", plain, side_by_side, 8.0, 2.0);
+  run_with({"dopri5"}, "overlap side by side", open_plane, side_by_side, 8.0, 2.0);
   auto interval = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.parallel_contacts = ParallelContacts::Interval;
     return m;
   };
@@ -335,7 +325,7 @@ TEST_CASE("stability: cells placed overlapping (side by side 0.3 W apart; crossi
     put_cell(pop, 1, m.cell, {mid + 0.1 * m.cell.W, -mid}, -M_PI / 2);
     return pop;
   };
-  run_both("overlap crossing", plain, cross, 8.0, 8.0);
+  run_both("overlap crossing", open_plane, cross, 8.0, 8.0);
 }
 
 // Rosenbrock with the thesis's contact rule on two exactly parallel overlapping cells: with a
@@ -343,7 +333,7 @@ TEST_CASE("stability: cells placed overlapping (side by side 0.3 W apart; crossi
 // increment), a spring stretched by 43% (dopri5: 0.4%); the minmod Jacobian (docs/NUMERICS.md)
 // takes the smooth side's derivative.
 TEST_CASE("stability: overlapping parallel cells, rosenbrock, thesis contacts") {
-  run_with({"rosenbrock"}, "overlap side by side", plain, side_by_side, 8.0, 2.0);
+  run_with({"rosenbrock"}, "overlap side by side", open_plane, side_by_side, 8.0, 2.0);
 }
 
 TEST_CASE("stability: coincident parallel segments (two cells on top of each other, same and opposite ways)") {
@@ -353,18 +343,18 @@ TEST_CASE("stability: coincident parallel segments (two cells on top of each oth
     put_cell(pop, 1, m.cell, {0, 0}, 0.0);
     return pop;
   };
-  run_both("coincident", plain, same, 8.0, 2.0);
+  run_both("coincident", open_plane, same, 8.0, 2.0);
   auto opposite = [](const ModelParams& m) {
     Population pop = cells(2, m.cell);
     put_cell(pop, 0, m.cell, {0, 0}, 0.0);
     put_cell(pop, 1, m.cell, {-(m.cell.N - 1) * m.cell.l0(), 0}, M_PI);
     return pop;
   };
-  run_both("coincident, opposite", plain, opposite, 8.0, 2.0);
+  run_both("coincident, opposite", open_plane, opposite, 8.0, 2.0);
 }
 
 TEST_CASE("stability: an angular spring bent to pi (a hairpin), dopri5") {
-  run_with({"dopri5"}, "hairpin", plain, hairpin, 8.0);
+  run_with({"dopri5"}, "hairpin", open_plane, hairpin, 8.0);
 }
 
 // Rosenbrock on the hairpin stretched a spring by 27% at atol 2.5e-10 and 2.5e-12 alike (dopri5:
@@ -373,7 +363,7 @@ TEST_CASE("stability: an angular spring bent to pi (a hairpin), dopri5") {
 // not help (26.6%). Within 0.01 rad of pi the shape is degenerate (Model::degenerate_geometry)
 // and rosenbrock steps it explicitly until it has left (docs/NUMERICS.md): 4.1%.
 TEST_CASE("stability: an angular spring bent to pi, rosenbrock (explicit steps while degenerate)") {
-  run_with({"rosenbrock"}, "hairpin", plain, hairpin, 8.0);
+  run_with({"rosenbrock"}, "hairpin", open_plane, hairpin, 8.0);
 }
 
 TEST_CASE("stability: an angular spring bent to 1e-3 rad short of pi, both integrators") {
@@ -384,7 +374,7 @@ TEST_CASE("stability: an angular spring bent to 1e-3 rad short of pi, both integ
     for (int i = 7; i < m.cell.N; ++i) pop.r.row(i) = pop.r.row(6) + Eigen::RowVector2d(0, (i - 6) * l0);
     return pop;
   };
-  run_both("hairpin short of pi", plain, near_pi, 8.0);
+  run_both("hairpin short of pi", open_plane, near_pi, 8.0);
 }
 
 TEST_CASE("stability: coincident particles (zero-length springs) separate to the rest length") {
@@ -394,9 +384,9 @@ TEST_CASE("stability: coincident particles (zero-length springs) separate to the
     for (int i = 0; i < m.cell.N; ++i) pop.r.row(i) = Eigen::Vector2d(-(i - (i >= 5)) * m.cell.l0(), 0);
     return pop;
   };
-  run_both("particles 4 and 5 coincident", plain, pair, 8.0, 0.0, true);
+  run_both("particles 4 and 5 coincident", open_plane, pair, 8.0, 0.0, true);
   auto rod = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.N = 2;
     return m;
   };
@@ -409,7 +399,7 @@ TEST_CASE("stability: coincident particles (zero-length springs) separate to the
 // the rod stayed collapsed (spring length 0 after 8 s; dopri5: l0); minmod separates it.
 TEST_CASE("stability: N = 2 rod collapsed to a point, rosenbrock") {
   auto rod = [](const char* integ) {
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.N = 2;
     return m;
   };
@@ -423,7 +413,7 @@ TEST_CASE("stability: N = 2 rod collapsed to a point, rosenbrock") {
 // dopri5 separates it to the rest length.
 TEST_CASE("stability: all ten particles of a cell at one point, dopri5") {
   auto collapsed = [](const ModelParams& m) { return cells(1, m.cell); };
-  run_with({"dopri5"}, "all particles coincident", plain, collapsed, 8.0, 0.0, true);
+  run_with({"dopri5"}, "all particles coincident", open_plane, collapsed, 8.0, 0.0, true);
 }
 
 // Rosenbrock kept that cell collapsed (9 steps over 8 s, shortest spring 2e-8 l0): the
@@ -432,7 +422,7 @@ TEST_CASE("stability: all ten particles of a cell at one point, dopri5") {
 // shape degenerate, and rosenbrock steps it explicitly until they have grown (docs/NUMERICS.md).
 TEST_CASE("stability: all ten particles of a cell at one point, rosenbrock (explicit steps while degenerate)") {
   auto collapsed = [](const ModelParams& m) { return cells(1, m.cell); };
-  run_with({"rosenbrock"}, "all particles coincident", plain, collapsed, 8.0, 0.0, true);
+  run_with({"rosenbrock"}, "all particles coincident", open_plane, collapsed, 8.0, 0.0, true);
 }
 
 // ---- accepted error estimates ----
@@ -471,7 +461,7 @@ TEST_CASE("stability: no accepted step has a non-finite or too large error estim
     Population start;
   };
   std::vector<Named> cases;
-  ModelParams m = base("dopri5");
+  ModelParams m = open_plane("dopri5");
   cases.push_back({"overlap side by side", m, side_by_side(m)});
   cases.push_back({"hairpin", m, hairpin(m)});
   cases.push_back({"all coincident", m, cells(1, m.cell)});
@@ -525,7 +515,7 @@ TEST_CASE("stability: a step that moves a particle more than W/4 even at solver.
           "cell and term") {
   for (const char* integ : kIntegrators) {
     CAPTURE(integ);
-    ModelParams m = base(integ);
+    ModelParams m = open_plane(integ);
     m.cell.k_c = 5e-2;
     m.solver.atol = 1e-4;  // loose: the steps pass error control, and the driver's bound stops the run
     m.solver.initial_step = m.solver.min_step = 1e-2;  // a 0.7 W overlap moves 0.6 um in 1e-2 s
@@ -577,7 +567,7 @@ std::string named_term(const std::string& msg, const ModelParams& m) {
 TEST_CASE("stability: a step collapsing below solver.min_step stops the run, naming time, cell and term") {
   for (const std::string integ : kIntegrators) {
     CAPTURE(integ);
-    ModelParams m = base(integ.c_str());
+    ModelParams m = open_plane(integ.c_str());
     m.cell.k_a = 1e-13;
     m.solver.atol = 2.5e-14;
     m.solver.initial_step = m.solver.min_step = 1e-3;  // stiff springs need h ~ 1e-4 s
@@ -600,7 +590,7 @@ TEST_CASE("stability: a step collapsing below solver.min_step stops the run, nam
 TEST_CASE("stability: a final remainder shorter than solver.min_step is taken, not reported as a collapse") {
   for (const std::string integ : kIntegrators) {
     CAPTURE(integ);
-    ModelParams m = base(integ.c_str());
+    ModelParams m = open_plane(integ.c_str());
     m.solver.min_step = 1e-3;
     Simulation sim(m, single(m), 1, 1);
     sim.advance_to(1.0);
@@ -615,7 +605,7 @@ TEST_CASE("stability: a final remainder shorter than solver.min_step is taken, n
 TEST_CASE("stability: a step below the floor before any attempt names the cell with the fastest particle") {
   for (const std::string integ : kIntegrators) {
     CAPTURE(integ);
-    ModelParams m = base(integ.c_str());
+    ModelParams m = open_plane(integ.c_str());
     m.cell.k_a = 1e-13;
     m.solver.initial_step = m.solver.min_step = 1e-3;
     Simulation sim(m, far_cell_and_hairpin(m), 1, 1);
@@ -640,7 +630,7 @@ TEST_CASE("stability: a step below the floor before any attempt names the cell w
 TEST_CASE("stability: a non-finite state stops the run, naming time, cell and term") {
   for (const std::string integ : kIntegrators) {
     CAPTURE(integ);
-    const ModelParams m = base(integ.c_str());
+    const ModelParams m = open_plane(integ.c_str());
     Population pop = cells(2, m.cell);
     put_cell(pop, 0, m.cell, {-40e-6, -40e-6}, 0.0);
     put_cell(pop, 1, m.cell, {0, 0}, 0.3);
@@ -664,7 +654,7 @@ TEST_CASE("stability: a run that becomes unstable keeps the frames it wrote") {
   // towards rod 0 and touches it after ~9 s; with k^c = 10 N/m and loose error control (atol 1 m)
   // the first contact step moves it by more than W/4 even at the 0.05 s floor: the W/4 stop, after
   // the frames at 0, 3 and 6 s.
-  ModelParams m0 = base("dopri5");
+  ModelParams m0 = open_plane("dopri5");
   m0.cell.N = 2;
   const Population start = collision(m0.cell, M_PI / 3, 2.0 * m0.cell.W);
   {

@@ -25,6 +25,15 @@ inline void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1
   f.direction.push_back(k);
 }
 
+// Table 2.1 cells on the open plane, no reversals: nothing but the model's forces.
+inline ModelParams open_plane(const char* integrator) {
+  ModelParams m;
+  m.domain.periodic = false;
+  m.reversal.enabled = false;
+  m.solver.integrator = integrator;
+  return m;
+}
+
 // Chapter 2 parameters for one cell on the open plane without reversals.
 inline ModelParams single_cell(double k_a, EngineKind engine) {
   ModelParams m;
