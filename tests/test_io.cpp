@@ -628,7 +628,7 @@ TEST_CASE("h5md: a 3D state round-trips its z column and reports dimension 3") {
   }
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   REQUIRE(f >= 0);
-  CHECK(read_boundary(f) == std::vector<std::string>{"periodic", "periodic", "periodic"});
+  CHECK(read_boundary(f) == std::vector<std::string>{"periodic", "periodic", "none"});  // z never wraps (D59)
   double edges[9];
   hid_t d = H5Dopen2(f, "particles/cells/box/edges/value", H5P_DEFAULT);
   hid_t fsp = H5Dget_space(d);
@@ -641,6 +641,29 @@ TEST_CASE("h5md: a 3D state round-trips its z column and reports dimension 3") {
   H5Sclose(fsp);
   H5Dclose(d);
   H5Fclose(f);
+  // A 3D file written before D59 (z "periodic" like x and y) still reads; a 2D one may not.
+  auto set_boundary = [&](const char* z) {  // rewritten as delete + create: HDF5 1.10's H5Awrite
+    hid_t g = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);  // fails on this attribute in place
+    REQUIRE(g >= 0);
+    hid_t box = H5Gopen2(g, "particles/cells/box", H5P_DEFAULT);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    const hsize_t three = 3;
+    hid_t sp = H5Screate_simple(1, &three, nullptr);
+    REQUIRE(H5Adelete(box, "boundary") >= 0);
+    hid_t a = H5Acreate2(box, "boundary", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    const char* v[3] = {"periodic", "periodic", z};
+    REQUIRE(H5Awrite(a, t, v) >= 0);
+    H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Gclose(box);
+    H5Fclose(g);
+  };
+  set_boundary("periodic");
+  CHECK(TrajectoryReader(path).frames() == 2);
+  set_boundary("x");
+  CHECK_THROWS_WITH_AS(TrajectoryReader{path}, doctest::Contains("z \"none\""), std::runtime_error);
 }
 
 TEST_CASE("h5md: an unknown myxo_format is refused with the supported range") {

@@ -120,11 +120,12 @@ void read_box(hid_t file, int format, TrajectoryMeta& m, const Ctx& ctx) {
   const std::string& b = boundary[0];
   m.periodic = b == "periodic";
   for (size_t d = 0; d < boundary.size(); ++d) {
-    // Format 2 with a 2D model: x and y alike, z "none".
-    const std::string want = static_cast<int>(d) < m.dims ? b : "none";
-    if (boundary[d] != want || (b != "periodic" && b != "none"))
-      ctx.bad_format(m.dims == dimension ? "box boundary must be all \"periodic\" or all \"none\""
-                                         : "box boundary must be x, y both \"periodic\" or both \"none\", z \"none\"");
+    // Format 2: x and y alike, z "none" (a 3D file written before D59 may have z as x and y).
+    const bool z = format != 1 && d == 2;
+    const bool ok = z ? boundary[d] == "none" || (m.dims == 3 && boundary[d] == b) : boundary[d] == b;
+    if (!ok || (b != "periodic" && b != "none"))
+      ctx.bad_format(!z && format == 1 ? "box boundary must be all \"periodic\" or all \"none\""
+                                       : "box boundary must be x, y both \"periodic\" or both \"none\", z \"none\"");
   }
 }
 
@@ -146,7 +147,8 @@ void write_meta(hid_t file, const TrajectoryMeta& m, const Ctx& ctx) {
   const int three = 3;
   h5::write_attr(box.get(), "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, &three, 0, ctx);
   const std::string b = m.periodic ? "periodic" : "none";
-  h5::write_attr(box.get(), "boundary", std::vector<std::string>{b, b, m.dims == 3 ? b : "none"}, ctx);
+  // z never wraps (D27), in 2D and 3D alike: "none" (D59).
+  h5::write_attr(box.get(), "boundary", std::vector<std::string>{b, b, "none"}, ctx);
   // The time-dependent box/edges element (periodic runs) is created with the other elements.
   Id par = h5::create_group(file, "parameters", ctx);
   h5::write_attr(par.get(), "myxo_format", H5T_STD_I32LE, H5T_NATIVE_INT, &kFormatVersion, 0, ctx);
