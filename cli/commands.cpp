@@ -20,6 +20,7 @@
 #include "myxo/render.hpp"
 #include "myxo/run_lock.hpp"
 #include "myxo/sweep.hpp"
+#include "myxo/sweep_slurm.hpp"
 #include "myxo/units.hpp"
 #include "progress.hpp"
 
@@ -270,8 +271,62 @@ int cmd_analyze(const std::string& trajectory, const std::string& out_dir, doubl
   return 0;
 }
 
-int cmd_sweep(const std::string& spec_path, const std::string& out_dir) {
+namespace {
+
+// --slurm: write the job-array script; --submit: and submit it.
+int sweep_slurm(const SweepArgs& a, const SweepSpec& spec, const std::string& spec_path) {
+  SlurmOptions o;
+  o.partition = a.partition;
+  o.time = a.time;
+  o.myxo = fs::read_symlink("/proc/self/exe").string();
+  o.spec_path = spec_path;
+  o.scenarios = scenarios_dir();
+  const SlurmScript sc = write_slurm_script(spec, a.out, o);
+  std::printf("wrote %s: %zu array tasks, each --cpus-per-task=%d --mem=%ldM --time=%s\n", sc.path.c_str(), sc.tasks,
+              sc.resources.cpus, sc.resources.mem_mb,
+              a.time.empty() ? slurm_time_text(sc.resources.time_s).c_str() : a.time.c_str());
+  const std::string collect = "myxo sweep " + spec_path + " --out " + a.out + " --collect";
+  if (!a.submit) {
+    std::printf("submit with: %s\nthen collect with: %s\n", sc.command.c_str(), collect.c_str());
+    return 0;
+  }
+  const std::string id = submit_slurm_script(sc, a.out);
+  std::printf("submitted job %s (%zu tasks); collect with: %s\n", id.c_str(), sc.tasks, collect.c_str());
+  return 0;
+}
+
+int sweep_collect(const SweepArgs& a, const SweepSpec& spec) {
+  const std::vector<SweepRow> rows = collect_sweep(spec, a.out);
+  size_t failed = 0;
+  std::vector<const SweepRow*> open;
+  for (const SweepRow& r : rows) {
+    if (!sweep_row_finished(r)) open.push_back(&r);
+    else if (r.status != "complete") ++failed;
+  }
+  for (const SweepRow* r : open) std::fprintf(stderr, "myxo sweep: not finished: %s: %s\n", r->dir.c_str(), r->status.c_str());
+  std::printf("wrote %s/table.csv (%zu runs: %zu complete, %zu failed, %zu not finished)\n", a.out.c_str(), rows.size(),
+              rows.size() - failed - open.size(), failed, open.size());
+  return failed + open.size() > 0 ? 1 : 0;
+}
+
+int sweep_task(const SweepArgs& a, const SweepSpec& spec) {
+  install_interrupt_handler();
+  const SweepRow r = run_sweep_task(spec, a.out, static_cast<size_t>(a.task));
+  std::printf("task %d: %s: %s%s (final C = %.3f, %.0f s)\n", a.task, r.dir.c_str(), r.status.c_str(),
+              r.skipped ? ", skipped" : "", r.final_alignment, r.wall_s);
+  if (r.status == "interrupted") return interrupt_exit_code();
+  return r.status == "complete" ? 0 : 1;
+}
+
+}  // namespace
+
+int cmd_sweep(const SweepArgs& a) {
+  const std::string spec_path = sweep_spec_path(a.spec);
   const SweepSpec spec = load_sweep(spec_path);
+  if (a.slurm) return sweep_slurm(a, spec, spec_path);
+  if (a.collect) return sweep_collect(a, spec);
+  if (a.task >= 0) return sweep_task(a, spec);
+  const std::string& out_dir = a.out;
   install_interrupt_handler();
   const size_t total = expand_sweep(spec, out_dir).size();
   size_t done = 0;
@@ -351,20 +406,30 @@ int cmd_precision(const ScenarioArgs& a, const PrecisionArgs& p, const std::stri
 }
 
 int cmd_list() {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(scenarios_dir()))
-    if (e.path().extension() == ".toml") files.push_back(e.path());
-  // Natural order: movie-2.9 before movie-2.10.
-  auto key = [](const fs::path& p) { return natural_key(p.stem().string()); };
-  std::sort(files.begin(), files.end(), [&](const fs::path& x, const fs::path& y) { return key(x) < key(y); });
-  for (const auto& f : files) {
-    try {
-      const Scenario s = load_scenario(f.string());
-      std::printf("%-14s %s\n", f.stem().string().c_str(), s.description.c_str());
-    } catch (const std::exception& e) {
-      std::printf("%-14s (invalid: %s)\n", f.stem().string().c_str(), e.what());
+  auto scenes = [](const fs::path& dir, const std::string& prefix) {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    if (fs::is_directory(dir, ec))
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".toml") files.push_back(e.path());
+    // Natural order: movie-2.9 before movie-2.10.
+    auto key = [](const fs::path& p) { return natural_key(p.stem().string()); };
+    std::sort(files.begin(), files.end(), [&](const fs::path& x, const fs::path& y) { return key(x) < key(y); });
+    for (const auto& f : files) {
+      const std::string name = prefix + f.stem().string();
+      try {
+        const Scenario s = load_scenario(f.string());
+        std::printf("%-14s %s\n", name.c_str(), s.description.c_str());
+      } catch (const std::exception& e) {
+        std::printf("%-14s (invalid: %s)\n", name.c_str(), e.what());
+      }
     }
-  }
+  };
+  scenes(scenarios_dir(), "");
+  std::printf("\nprecision scenes (myxo precision precision/NAME):\n");
+  scenes(fs::path(scenarios_dir()) / "precision", "precision/");
+  std::printf("\nsweeps (myxo sweep NAME):\n");
+  for (const auto& [name, desc] : shipped_sweeps()) std::printf("%-14s %s\n", name.c_str(), desc.c_str());
   return 0;
 }
 

@@ -26,7 +26,13 @@ int cmd_render(const std::string& trajectory, const RenderArgs& r, const std::st
 int cmd_calibrate(double k_a, int particles, double length_um, double width_um, double k_linear);
 int cmd_analyze(const std::string& trajectory, const std::string& out_dir, double skip_min,
                 const std::string& orientation, bool plots);
-int cmd_sweep(const std::string& spec_path, const std::string& out_dir);
+struct SweepArgs {
+  std::string spec, out = "sweep";  // spec file or shipped sweep name (scenarios/sweeps/NAME.toml)
+  bool slurm = false, submit = false, collect = false;
+  std::string partition, time;      // --slurm
+  int task = -1;                    // >= 0: run only this run (a Slurm array task)
+};
+int cmd_sweep(const SweepArgs& a);
 
 struct PrecisionArgs : PrecisionOptions {  // the options as myxo_tools takes them (threads: ScenarioArgs')
   bool plot = true;

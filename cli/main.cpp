@@ -97,10 +97,17 @@ int main(int argc, char** argv) {
   analyze->add_option("--orientation", an_orient, "pole (pole to pole, Ch 2) | leading (leading segment, Ch 4)")->capture_default_str();
   analyze->add_flag("--no-plots", an_no_plots, "CSV and JSON only, no gnuplot PNGs");
 
-  std::string sweep_spec, sweep_out = "sweep";
+  myxo::cli::SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "run a parameter sweep (axes x seeds) on all cores into one table; resumes; exit 1 if a run failed");
-  sweep->add_option("spec", sweep_spec, "sweep spec TOML (docs/SWEEP.md)")->required()->check(CLI::ExistingFile);
-  sweep->add_option("--out", sweep_out, "output directory")->capture_default_str();
+  sweep->add_option("spec", sw.spec, "sweep spec TOML (docs/SWEEP.md) or shipped sweep name (see `myxo list`)")->required();
+  sweep->add_option("--out", sw.out, "output directory")->capture_default_str();
+  auto* sw_slurm = sweep->add_flag("--slurm", sw.slurm, "run nothing: write OUT/sweep.sbatch, a Slurm job array of one task per run, and print how to submit it");
+  sweep->add_option("--partition", sw.partition, "with --slurm: the Slurm partition (default: the cluster's)")->needs(sw_slurm);
+  sweep->add_option("--time", sw.time, "with --slurm: time limit per task, Slurm's D-H:M:S forms (default: from the run's size, docs/MODEL.md D61)")->needs(sw_slurm);
+  sweep->add_flag("--submit", sw.submit, "with --slurm: submit the script with sbatch and print the job id")->needs(sw_slurm);
+  auto* sw_collect = sweep->add_flag("--collect", sw.collect, "run nothing: gather the finished runs in OUT into table.csv and the plot; exit 1 naming the unfinished ones")->excludes(sw_slurm);
+  sweep->add_option("--task", sw.task, "run only run I of the sweep (0-based, table order), as a Slurm array task does")
+      ->check(CLI::Range(0, 100000000))->excludes(sw_slurm)->excludes(sw_collect);
 
   myxo::cli::ScenarioArgs prec_args;
   myxo::cli::PrecisionArgs prec;
@@ -159,7 +166,7 @@ int main(int argc, char** argv) {
     if (*render) return myxo::cli::cmd_render(render_in, render_render, render_out, render_fps, still);
     if (*cal) return myxo::cli::cmd_calibrate(ka, particles, length, width, k_linear);
     if (*analyze) return myxo::cli::cmd_analyze(an_in, an_out, an_skip, an_orient, !an_no_plots);
-    if (*sweep) return myxo::cli::cmd_sweep(sweep_spec, sweep_out);
+    if (*sweep) return myxo::cli::cmd_sweep(sw);
     if (*precision) {
       prec.plot = !prec_no_plot;
       return myxo::cli::cmd_precision(prec_args, prec, prec_out);

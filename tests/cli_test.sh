@@ -64,6 +64,21 @@ expect 0 "frames analysed" -- "$myxo" analyze "$dir/unstable/trajectory.h5" --no
 # A sweep with one such run finishes the other and exits 1, saying how many failed.
 printf 'scenario = "demo"\nseeds = [1]\nparallel = 1\nset = ["output.duration=0.05", "output.frame_interval=0.01", "init.cells=20", "cell.particles=2", "cell.k_angular=1e-15", "cell.k_linear=1e-5", "solver.min_step=1e-3"]\n[axes]\n"cell.k_contact" = [6e-4, 10.0]\n' > "$dir/sweep.toml"
 expect 1 "2 runs, 1 failed" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep"
+# Sweeps on Slurm (issue 17): a task runs one run; --collect gathers, exit 1 naming unfinished runs;
+# --slurm writes the job array (here of a shipped sweep by name) and runs nothing.
+expect 1 "2 runs: 0 complete, 0 failed, 2 not finished" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep-array" --collect
+expect 0 "task 0: .*k_contact=0.0006_seed=1: complete" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep-array" --task 0
+expect 1 "not finished: .*k_contact=1e+01_seed=1: not started" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep-array" --collect
+expect 1 "2 runs: 1 complete, 1 failed, 0 not finished" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep" --collect
+expect_line 2 "task: 2 is out of range; allowed: 0 to 1" -- "$myxo" sweep "$dir/sweep.toml" --out "$dir/sweep-array" --task 2
+expect 0 "sweep.sbatch: 8 array tasks, each --cpus-per-task=1 --mem=320M --time=0-00:13:00" -- "$myxo" sweep fig-2.6-small --out "$dir/slurm" --slurm
+check "the script runs task i of the shipped spec" -- grep -q "sweep '.*/sweeps/fig-2.6-small.toml' --out '$dir/slurm' --task \"\$SLURM_ARRAY_TASK_ID\"" "$dir/slurm/sweep.sbatch"
+check "--slurm ran nothing" -- test ! -e "$dir/slurm/table.csv"
+expect_line 2 "time: '12h' is not a Slurm time limit; allowed: M, M:S" -- "$myxo" sweep fig-2.6-small --out "$dir/slurm" --slurm --time 12h
+expect_line 2 "submit requires --slurm" -- "$myxo" sweep fig-2.6-small --out "$dir/slurm" --submit
+expect_line 2 "no-such-sweep: no such spec file or shipped sweep; allowed: a spec file or .*fig-2.6-small" -- "$myxo" sweep no-such-sweep
+expect 0 "^fig-2.6-small .*Fig 2.6" -- "$myxo" list
+expect 0 "^precision/collision " -- "$myxo" list
 # myxo precision: a shipped scene by its subfolder name, shortened; bad options exit 2.
 prec=(precision precision/flailing-rear --set output.duration=0.05 --set output.frame_interval=0.01 --horizon 1
       --integrators dopri5,rosenbrock --atols 2.5e-9 --reference-atol 2.5e-11)

@@ -8,6 +8,9 @@ add_library(myxo_tools STATIC
   sweep_spec.cpp
   sweep.cpp
   sweep_table.cpp
+  sweep_slurm.cpp
+  sweep_collect.cpp
+  sweep_names.cpp
   precision.cpp
   precision_io.cpp
   precision_plot.cpp

@@ -32,11 +32,19 @@
 #include "sweep_internal.hpp"
 
 namespace myxo {
+namespace fs = std::filesystem;
+
+namespace sweep_detail {
 namespace {
 
-namespace fs = std::filesystem;
-using namespace sweep_detail;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string failed_status(std::string msg) {
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  return "failed: " + msg;
+}
+
+}  // namespace
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -87,10 +95,6 @@ std::pair<std::string, std::string> summary_status(const fs::path& dir) {
   }
 }
 
-std::string failed_status(std::string msg) {
-  std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return "failed: " + msg;
-}
 
 void mark_failed(SweepRow& r, const std::string& msg) {
   r.status = failed_status(msg);
@@ -188,19 +192,24 @@ void run_one(const SweepSpec& spec, Job& job) {
   row.status = "complete";
 }
 
-}  // namespace
+std::vector<Job> checked_jobs(const SweepSpec& spec, const std::string& out_dir) {
+  check_sweep(spec);
+  std::vector<Job> jobs = expand_jobs(spec, out_dir);
+  std::set<std::string> dirs;  // distinct directories (sanitising could in principle merge two names)
+  for (const Job& j : jobs)
+    if (!dirs.insert(j.row.dir).second) throw ScenarioError("<sweep>: two runs map to the directory " + j.row.dir);
+  return jobs;
+}
+
+}  // namespace sweep_detail
+
+using namespace sweep_detail;
 
 // -------------------------------------------------------------------- run ---
 
 std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_dir,
                                 std::function<void(const SweepRow&)> on_done) {
-  check_sweep(spec);
-  std::vector<Job> jobs = expand_jobs(spec, out_dir);
-  {  // distinct directories (sanitising could in principle merge two names)
-    std::set<std::string> dirs;
-    for (const Job& j : jobs)
-      if (!dirs.insert(j.row.dir).second) throw ScenarioError("<sweep>: two runs map to the directory " + j.row.dir);
-  }
+  std::vector<Job> jobs = checked_jobs(spec, out_dir);
   const RunLock lock(out_dir);  // one sweep per folder (table.csv); each run locks its own folder too
   const fs::path table = fs::path(out_dir) / "table.csv";
   std::mutex mu;

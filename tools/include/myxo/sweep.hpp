@@ -72,6 +72,14 @@ std::vector<SweepRow> expand_sweep(const SweepSpec& spec, const std::string& out
 std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_dir,
                                 std::function<void(const SweepRow&)> on_done = {});
 
+// A spec path as given, if that file exists, else a shipped sweep: scenarios_dir()/sweeps/NAME or
+// NAME.toml. Throws std::invalid_argument naming the shipped sweeps.
+std::string sweep_spec_path(const std::string& spec);
+
+// The shipped sweeps (scenarios_dir()/sweeps/*.toml), natural order: name -> the file's first
+// comment line.
+std::vector<std::pair<std::string, std::string>> shipped_sweeps();
+
 // Header line of table.csv (units in brackets; axis columns in the scenario's user units).
 std::string sweep_table_header(const SweepSpec& spec);
 
