@@ -54,3 +54,12 @@ add_test(NAME gallery COMMAND ${MYXO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/galler
   $<TARGET_FILE:myxo> ${CMAKE_CURRENT_BINARY_DIR}/gallery_scratch)
 set_tests_properties(gallery PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
   SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# A real single-node Slurm (munged, slurmctld, slurmd started and stopped by the test, as root):
+# a 6-run sweep through `myxo sweep --slurm --submit` and `--collect` gives the local runner's
+# table and bit-identical trajectories (issue 17). Skipped (77) without slurm-wlm and munge or
+# without root, unless CI=true (then it fails).
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:myxo>
+  ${CMAKE_CURRENT_BINARY_DIR}/slurm_scratch ${MYXO_PYTHON3})
+set_tests_properties(slurm PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
+  SKIP_RETURN_CODE 77 TIMEOUT 180)
