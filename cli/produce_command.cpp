@@ -11,6 +11,7 @@
 #include "myxo/gallery.hpp"
 #include "myxo/produce.hpp"
 #include "myxo/scenario.hpp"
+#include "myxo/sweep_slurm.hpp"
 #include "progress.hpp"
 
 namespace myxo::cli {
@@ -67,6 +68,21 @@ int do_produce(ProduceOptions o, bool dry_run) {
   return failed > 0 ? 1 : 0;
 }
 
+int produce_slurm(const ProduceOptions& o, const SlurmOptions& so, bool submit) {
+  const SlurmScript sc = write_produce_slurm_script(o, so);
+  std::printf("wrote %s: %zu array tasks, each --cpus-per-task=%d --mem=%ldM --time=%s\n", sc.path.c_str(), sc.tasks,
+              sc.resources.cpus, sc.resources.mem_mb,
+              so.time.empty() ? slurm_time_text(sc.resources.time_s).c_str() : so.time.c_str());
+  if (!submit) {
+    std::printf("submit with: %s\nthen, when all are done: myxo gallery %s\n", sc.command.c_str(), o.out_dir.c_str());
+    return 0;
+  }
+  const std::string id = submit_slurm_script(sc, o.out_dir);
+  std::printf("submitted job %s (%zu tasks); when all are done: myxo gallery %s\n", id.c_str(), sc.tasks,
+              o.out_dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int produce_commands(CLI::App& app, int argc, char** argv) {
@@ -87,6 +103,12 @@ int produce_commands(CLI::App& app, int argc, char** argv) {
   p->add_option("--report-every", o.report_every_s, "seconds between progress lines")->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
   p->add_flag("--dry-run", dry_run, "print the plan and the estimates (calibrating), run nothing");
+  static SlurmOptions so;
+  static bool slurm = false, submit = false;
+  auto* sl = p->add_flag("--slurm", slurm, "run nothing: write OUT/produce.sbatch, a Slurm job array of one task per movie, and print how to submit it");
+  p->add_option("--partition", so.partition, "with --slurm: the Slurm partition (default: the cluster's)")->needs(sl);
+  p->add_option("--time", so.time, "with --slurm: time limit per task, Slurm's D-H:M:S forms (default: from the movie's size)")->needs(sl);
+  p->add_flag("--submit", submit, "with --slurm: submit the script with sbatch and print the job id")->needs(sl);
   auto* g = app.add_subcommand("gallery", "write DIR/index.html: every movie produced in DIR, by chapter (static page)");
   g->add_option("dir", gallery_dir, "folder written by `myxo produce`")->required();
   if (argc < 2 || (std::strcmp(argv[1], "produce") != 0 && std::strcmp(argv[1], "gallery") != 0)) return -1;
@@ -101,6 +123,11 @@ int produce_commands(CLI::App& app, int argc, char** argv) {
   try {
     if (*p) {
       o.myxo_exe = self_exe(argv[0]);
+      if (slurm) {
+        so.myxo = o.myxo_exe;
+        so.scenarios = scenarios_dir();
+        return produce_slurm(o, so, submit);
+      }
       return do_produce(o, dry_run);
     }
     const int n = write_gallery(gallery_dir);

@@ -78,6 +78,8 @@ expect_line 2 "time: '12h' is not a Slurm time limit; allowed: M, M:S" -- "$myxo
 expect_line 2 "submit requires --slurm" -- "$myxo" sweep fig-2.6-small --out "$dir/slurm" --submit
 expect_line 2 "no-such-sweep: no such spec file or shipped sweep; allowed: a spec file or .*fig-2.6-small" -- "$myxo" sweep no-such-sweep
 expect 0 "^fig-2.6-small .*Fig 2.6" -- "$myxo" list
+expect 0 "produce.sbatch: 2 array tasks, each --cpus-per-task=1 --mem=576M --time=0-00:10:00" -- "$myxo" produce 'movie-2.[12]' --out "$dir/prod-slurm" --duration 0.2 --slurm
+expect_line 2 "submit requires --slurm" -- "$myxo" produce movie-2.1 --out "$dir/prod-slurm" --submit
 expect 0 "^precision/collision " -- "$myxo" list
 # myxo precision: a shipped scene by its subfolder name, shortened; bad options exit 2.
 prec=(precision precision/flailing-rear --set output.duration=0.05 --set output.frame_interval=0.01 --horizon 1

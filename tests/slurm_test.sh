@@ -4,7 +4,8 @@
 # slurm.conf (one node of `nproc` CPUs and 90 % of the memory), all in a scratch folder; then a
 # 6-run sweep through `myxo sweep --slurm --submit`, waited for with squeue, collected with
 # `--collect`, and compared with the local runner: the same table (all columns but the wall
-# time) and bit-identical trajectories (every dataset under /particles and /observables).
+# time) and bit-identical trajectories (every dataset under /particles and /observables); then
+# two short movies through `myxo produce --slurm --submit`, compared with a local produce.
 # Usage: slurm_test.sh MYXO_BINARY SCRATCH_DIR [PYTHON3]
 # Exit 77 (skipped) when Debian's slurm-wlm and munge are not installed or we are not root,
 # unless CI=true: then that is a failure (CI must start every service its tests need).
@@ -44,10 +45,10 @@ stop_daemons() {  # by the PIDs in their pid files, then a check that nothing of
     kill -0 "$pid" 2>/dev/null && { echo "note: $f: $pid ignored SIGTERM; SIGKILL"; kill -9 "$pid" 2>/dev/null; }
   done
   sleep 0.2
-  if pgrep -f -- "$S/" >/dev/null || pgrep -f -- "$dir/sweep.toml" >/dev/null; then
-    echo "FAIL: daemons or tasks left running:"; pgrep -a -f -- "$S/"; pgrep -a -f -- "$dir/sweep.toml"; rc=1
+  if pgrep -f -- "$S/" >/dev/null || pgrep -f -- "$dir/" >/dev/null; then
+    echo "FAIL: daemons or tasks left running:"; pgrep -a -f -- "$S/"; pgrep -a -f -- "$dir/"; rc=1
   else
-    echo "ok: no daemon or task left running (pgrep -f $S/ and pgrep -f $dir/sweep.toml are empty)"
+    echo "ok: no daemon or task left running (pgrep -f $S/ and pgrep -f $dir/ are empty)"
   fi
   if [ "$rc" -ne 0 ] && [ -d "$S/log" ]; then
     for f in "$S"/log/*.log; do echo "--- $f (last lines)"; tail -n 15 "$f"; done
@@ -173,6 +174,45 @@ db = [digest(os.path.join(b, r, "trajectory.h5")) for r in runs]
 assert da == db, "trajectories differ: %s" % [r for r, x, y in zip(runs, da, db) if x != y]
 assert len(set(da)) == 6, "runs with equal trajectories: the hash sees no physics"
 print("ok: table equal to the local runner's (but wall[s]); 6 trajectories bit-identical, 6 distinct")
+EOF
+# myxo produce --slurm: two short movies, one array task each; the same table and trajectories
+# as a local produce.
+prod=(produce 'movie-2.[12]' --duration 0.2)
+out=$("$myxo" "${prod[@]}" --out "$dir/produce-array" --slurm --submit 2>&1)
+echo "$out"
+pjob=$(sed -n 's/^submitted job \([0-9][0-9]*\) (2 tasks).*/\1/p' <<<"$out")
+[ -n "$pjob" ] || { fail "myxo produce --slurm --submit printed no job id of 2 tasks"; exit 1; }
+"$myxo" "${prod[@]}" --out "$dir/produce-local" --calibrate 0 >/dev/null 2>&1 || fail "local produce"
+deadline=$((SECONDS + 60))
+while [ -n "$(squeue -h -j "$pjob" 2>/dev/null)" ]; do
+  [ $SECONDS -lt $deadline ] || { fail "job $pjob not done after 60 s"; squeue -j "$pjob" -o "%i %T %r"; exit 1; }
+  sleep 1
+done
+echo "ok: job $pjob left the queue"
+"$py" - "$dir/produce-array" "$dir/produce-local" <<'EOF' || fail "produce: tables or trajectories differ"
+import csv, hashlib, os, sys
+import h5py
+a, b = sys.argv[1], sys.argv[2]
+def rows(d):
+    return {r["movie"]: r for r in csv.DictReader(open(os.path.join(d, "produce.csv")))}
+ra, rb = rows(a), rows(b)
+assert sorted(ra) == ["movie-2.1", "movie-2.2"] == sorted(rb), (sorted(ra), sorted(rb))
+def digest(d, m):
+    h = hashlib.sha256()
+    with h5py.File(os.path.join(d, m, "trajectory.h5"), "r") as f:
+        names = []
+        f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and n.startswith("particles") else None)
+        for n in sorted(names):
+            h.update(n.encode()); h.update(f[n][()].tobytes())
+    return h.hexdigest()
+for m in ra:
+    assert ra[m]["status"] == "complete", (m, ra[m]["status"])
+    for k in ("simulated [min]", "accepted steps", "rejected steps", "cells", "trajectory [bytes]"):
+        assert ra[m][k] == rb[m][k], (m, k, ra[m][k], rb[m][k])
+    assert int(ra[m]["movie [bytes]"]) > 0 and int(ra[m]["poster [bytes]"]) > 0, ra[m]
+    assert digest(a, m) == digest(b, m), "%s: trajectories differ" % m
+assert digest(a, "movie-2.1") != digest(a, "movie-2.2"), "the two movies' trajectories are equal: the hash sees nothing"
+print("ok: produce through Slurm: 2 movies complete, the local produce's steps and trajectories")
 EOF
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed"; exit 1; }
 echo "slurm test passed"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "myxo/h5md.hpp"
+#include "myxo/produce.hpp"
 #include "myxo/scenario.hpp"
 #include "myxo/sweep.hpp"
 #include "myxo/sweep_slurm.hpp"
@@ -196,4 +197,34 @@ TEST_CASE("array tasks give the local runner's trajectories and table; collect n
   for (const SweepRow& r : c) CHECK(r.status == "complete");
   CHECK(trajectory_hash(fs::path(c[3].dir) / "trajectory.h5") ==
         trajectory_hash(fs::path(local) / fs::path(c[3].dir).filename() / "trajectory.h5"));
+}
+
+TEST_CASE("produce --slurm: one array task per movie, each a one-movie `myxo produce` with the same options") {
+  Scratch d("produce");
+  ProduceOptions p;
+  p.patterns = {"movie-2.[12]"};
+  p.out_dir = (d.dir / "movies").string();
+  p.duration_min = 0.5;
+  p.sets = {"cell.speed=3"};
+  p.threads = 2;
+  SlurmOptions o;
+  o.myxo = "/usr/local/bin/myxo";
+  const SlurmScript sc = write_produce_slurm_script(p, o);
+  CHECK(sc.tasks == 2);
+  CHECK(sc.resources.cpus == 2);
+  CHECK(sc.resources.mem_mb == 320 + 256);  // one cell's run rule, plus the renderer
+  CHECK(sc.resources.time_s == 600);
+  const std::string t = text_of(sc.path);
+  CHECK(t.find("#SBATCH --array=0-1\n") != std::string::npos);
+  CHECK(t.find("#SBATCH --cpus-per-task=2\n") != std::string::npos);
+  CHECK(t.find("#SBATCH --mem=576M\n") != std::string::npos);
+  CHECK(t.find("names=('movie-2.1' 'movie-2.2')\n") != std::string::npos);
+  CHECK(t.find("exec '/usr/local/bin/myxo' produce \"${names[$SLURM_ARRAY_TASK_ID]}\" --out '" +
+               fs::absolute(p.out_dir).string() + "' --jobs 1 --calibrate 0 --threads 2 --set 'cell.speed=3' --duration 0.5\n") !=
+        std::string::npos);
+  p.sets = {"cell.sped=3"};  // a bad --set fails before anything is queued
+  CHECK_THROWS_AS(write_produce_slurm_script(p, o), ScenarioError);
+  p.sets.clear();
+  p.patterns = {"no-such-movie"};
+  CHECK_THROWS_AS(write_produce_slurm_script(p, o), std::invalid_argument);
 }

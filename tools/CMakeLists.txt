@@ -17,6 +17,7 @@ add_library(myxo_tools STATIC
   produce.cpp
   produce_run.cpp
   produce_table.cpp
+  produce_slurm.cpp
   gallery.cpp
   gallery_html.cpp)
 target_include_directories(myxo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,11 @@
 // `myxo produce`, part 3: the table of movies (OUT/produce.json, the gallery's input, and the
 // same rows as OUT/produce.csv and OUT/produce.md). Columns: docs/GALLERY.md.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -95,7 +100,30 @@ std::vector<ProduceRow> read_produce_table(const std::string& out_dir) {
   return rows;
 }
 
+namespace {
+
+// Held while the table is read, merged and written: the movies of `myxo produce --slurm` are
+// separate processes (array tasks) adding their rows to one table. Waits for the other writer.
+struct TableLock {
+  int fd = -1;
+  explicit TableLock(const std::string& out_dir) {
+    fs::create_directories(out_dir);
+    fd = ::open((fs::path(out_dir) / ".produce-table.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd >= 0)
+      while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+      }
+  }
+  ~TableLock() {
+    if (fd >= 0) ::close(fd);  // releases the lock
+  }
+  TableLock(const TableLock&) = delete;
+  TableLock& operator=(const TableLock&) = delete;
+};
+
+}  // namespace
+
 std::vector<ProduceRow> merge_produce_table(const std::string& out_dir, const std::vector<ProduceRow>& rows) {
+  const TableLock lock(out_dir);
   std::vector<ProduceRow> all = read_produce_table(out_dir);
   for (const ProduceRow& r : rows) {
     auto it = std::find_if(all.begin(), all.end(), [&](const ProduceRow& x) { return x.name == r.name; });

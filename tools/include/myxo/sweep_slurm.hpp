@@ -15,7 +15,7 @@ namespace myxo {
 // F = stored frames and D = simulated minutes:
 //   cpus    = the run's threads (1 in a sweep)
 //   mem_mb  = 256 + ceil(P * (4096 + 64 F) / 2^20), rounded up to a multiple of 64 MiB
-//   time_s  = max(600, 3 * 5e-3 s * P * D), rounded up to whole minutes
+//   time_s  = max(600, 3 * 5e-3 s * P * D / cpus), rounded up to whole minutes
 struct SlurmResources {
   int cpus = 1;
   long mem_mb = 0;
@@ -38,6 +38,19 @@ struct SlurmOptions {
   std::string scenarios;   // MYXO_SCENARIOS for the tasks ("" = leave the environment alone)
 };
 
+// The job-array script around `command` (which may use $SLURM_ARRAY_TASK_ID): the #SBATCH
+// lines of `r` (or o.time), `tasks` array tasks, logs in log_dir/task-%a.log, `comment` lines
+// (each starting with "# ") before them. Writes `path` (executable) atomically.
+void write_sbatch(const std::string& path, const std::string& job_name, const std::string& comment, size_t tasks,
+                  const SlurmResources& r, const std::string& log_dir, const std::string& body,
+                  const SlurmOptions& o);
+
+// Throws std::invalid_argument for a bad --time or --partition, or no myxo executable.
+void check_slurm_options(const SlurmOptions& o);
+
+// A single-quoted shell word.
+std::string shell_word(const std::string& s);
+
 struct SlurmScript {
   std::string path;        // out_dir/sweep.sbatch
   std::string command;     // the sbatch command line to submit it
@@ -51,6 +64,14 @@ struct SlurmScript {
 // which is the local runner's code for run i (resumes from its checkpoint when requeued).
 // Throws ScenarioError when the spec is bad, std::invalid_argument for bad options.
 SlurmScript write_slurm_script(const SweepSpec& spec, const std::string& out_dir, const SlurmOptions& o);
+
+// `myxo produce --slurm` (tools/produce_slurm.cpp): out_dir/produce.sbatch, one array task per
+// movie that `myxo produce` would make (natural order); task i runs `myxo produce NAME_i --out OUT
+// --jobs 1 --calibrate 0` with the same --set, --duration and --threads, so it resumes a run
+// (`myxo run --resume`) and skips finished steps like a local produce. Requests: slurm_resources
+// of the largest movie with cpus = the given threads (default 1), plus 256 MiB for the renderer.
+struct ProduceOptions;
+SlurmScript write_produce_slurm_script(const ProduceOptions& p, const SlurmOptions& o);
 
 // Runs `sbatch --parsable SCRIPT`, returns the job id; appends it to out_dir/slurm/jobs.txt.
 // Throws std::runtime_error with sbatch's message when sbatch is missing or refuses.
