@@ -264,10 +264,19 @@ int cmd_analyze(const std::string& trajectory, const std::string& out_dir, doubl
               "mean max cluster size = %.1f\n",
               trajectory.c_str(), a.frames_analysed, a.frames_total, units::to_min(a.t_first_s), a.mean_alignment,
               a.mean_speed_over_vb, a.mean_max_cluster_size);
+  const FlailingPaths fp = flailing_paths(trajectory, o.skip_s);  // thesis Fig 2.A.1
+  if (fp.intervals > 0) {
+    std::printf("flailing (thesis 2.A.1): leading particle s_l = %.4g um, trailing s_t = %.4g um, s_t/s_l = %.4f "
+                "over %.4g-%.4g min (mean over cells)\n",
+                units::to_um(fp.s_lead_m), units::to_um(fp.s_trail_m), fp.ratio, units::to_min(fp.t_first_s),
+                units::to_min(fp.t_last_s));
+    write_flailing_json(fp, (fs::path(out_dir) / "flailing.json").string());
+  }
   if (a.autocorrelation_done)
     std::printf("orientation autocorrelation decay time: %s\n",
                 a.decay.reached ? (std::to_string(units::to_min(a.decay.time)) + " min").c_str() : "not reached");
-  std::printf("wrote %s/timeseries.csv, analysis.json%s\n", out_dir.c_str(), plots ? " and PNG plots" : "");
+  std::printf("wrote %s/timeseries.csv, analysis.json%s%s\n", out_dir.c_str(), fp.intervals > 0 ? ", flailing.json" : "",
+              plots ? " and PNG plots" : "");
   return 0;
 }
 

@@ -81,6 +81,11 @@ expect 0 "^fig-2.6-small .*Fig 2.6" -- "$myxo" list
 expect 0 "produce.sbatch: 2 array tasks, each --cpus-per-task=1 --mem=576M --time=0-00:10:00" -- "$myxo" produce 'movie-2.[12]' --out "$dir/prod-slurm" --duration 0.2 --slurm
 expect_line 2 "submit requires --slurm" -- "$myxo" produce movie-2.1 --out "$dir/prod-slurm" --submit
 expect 0 "^precision/collision " -- "$myxo" list
+expect 0 "^fig-2.A.1 .*Fig 2.A.1" -- "$myxo" list
+expect 0 "flailing (thesis 2.A.1): leading particle s_l = .* s_t/s_l = " -- "$myxo" analyze "$dir/run/trajectory.h5" --no-plots --out "$dir/run/analysis"
+check "analyze writes flailing.json" -- grep -q '"s_trail_over_s_lead"' "$dir/run/analysis/flailing.json"
+printf 'scenario = "demo"\nplot = "alignment"\n[axes]\n"cell.bending" = [1e-23]\n' > "$dir/badplot.toml"
+expect_line 2 "badplot.toml: plot: .alignment. is not allowed; allowed: final_alignment, flailing_ratio" -- "$myxo" sweep "$dir/badplot.toml" --out "$dir/badplot"
 # myxo precision: a shipped scene by its subfolder name, shortened; bad options exit 2.
 prec=(precision precision/flailing-rear --set output.duration=0.05 --set output.frame_interval=0.01 --horizon 1
       --integrators dopri5,rosenbrock --atols 2.5e-9 --reference-atol 2.5e-11)

@@ -6,6 +6,10 @@
 # `--collect`, and compared with the local runner: the same table (all columns but the wall
 # time) and bit-identical trajectories (every dataset under /particles and /observables); then
 # two short movies through `myxo produce --slurm --submit`, compared with a local produce.
+# The cluster is private to the test: never /etc/munge, /etc/slurm or the default ports (its own
+# key, munge socket, state folder, and ports 20000 + PID mod 20000), so another Slurm on the
+# machine is left alone; the leak check looks for processes naming the test's folders, since a
+# bare `pgrep slurmctld` would also see other users' daemons.
 # Usage: slurm_test.sh MYXO_BINARY SCRATCH_DIR [PYTHON3]
 # Exit 77 (skipped) when Debian's slurm-wlm and munge are not installed or we are not root,
 # unless CI=true: then that is a failure (CI must start every service its tests need).

@@ -129,7 +129,7 @@ TEST_CASE("load_sweep: file order of the axes, value texts, defaults") {
   CHECK(s.parallel == 2);
   CHECK(sweep_table_header(s) ==
         "run,cell.engine,cell.bending[J*m],init.cells[cells],seed,final_alignment[1],mean_alignment[1],"
-        "mean_speed_over_vb[1],mean_max_cluster_size[cells],wall[s],skipped,status");
+        "mean_speed_over_vb[1],mean_max_cluster_size[cells],s_lead[um],s_trail[um],s_trail_over_s_lead[1],wall[s],skipped,status");
 
   // A scenario file next to the spec is found relative to the spec.
   fs::create_directories(d.dir / "sub");
@@ -366,4 +366,51 @@ TEST_CASE("an unstable run is a failed row; a second call reports it from its su
   const std::vector<SweepRow> third = run_sweep(spec, out);
   CHECK(!third[1].skipped);
   CHECK(third[1].status == rows[1].status);
+}
+
+// Thesis Fig 2.A.1: the trailing particle of a flailing rear-engine cell travels much farther
+// than the leading one; a stiff cell's two ends travel the same path, v_b t long.
+TEST_CASE("flailing measure: s_t/s_l in the table and the plot of a flailing_ratio sweep") {
+  Scratch d("flailing");
+  const std::string out = (d.dir / "out").string();
+  SweepSpec spec;
+  spec.scenario = (fs::path(scenarios_dir()) / "precision" / "flailing-rear.toml").string();
+  spec.sets = {"output.duration=1", "output.frame_interval=0.016666666666666666"};  // 1 s frames
+  spec.skip_min = 0.5;
+  spec.plot = "flailing_ratio";
+  spec.axes = {{"cell.k_angular", {"5e-18", "1e-15"}}};  // B = 3e-24 (flails), 6e-22 J*m (straight)
+  spec.parallel = 2;
+  const std::vector<SweepRow> rows = run_sweep(spec, out);
+  REQUIRE(rows.size() == 2);
+  for (const SweepRow& r : rows) REQUIRE(r.status == "complete");
+  CHECK(rows[0].flailing_ratio > 1.05);  // measured: 21.7 (s_l 0.28 um, s_t 6.0 um over 30 s)
+  CHECK(rows[0].s_trail > 5 * rows[0].s_lead);
+  CHECK(rows[1].flailing_ratio == doctest::Approx(1.0).epsilon(0.01));
+  CHECK(rows[1].s_lead == doctest::Approx(4e-6 / 60 * 30).epsilon(0.05));  // v_b = 4 um/min for 30 s
+  CHECK(rows[1].flailing_ratio == rows[1].s_trail / rows[1].s_lead);
+  // Direct on the file: the skip counts (the whole run is longer), and the rows were made with it.
+  const FlailingPaths all = flailing_paths((fs::path(rows[1].dir) / "trajectory.h5").string());
+  CHECK(all.intervals == 60);
+  CHECK(all.s_lead_m == doctest::Approx(2 * rows[1].s_lead).epsilon(0.05));
+  const FlailingPaths late = flailing_paths((fs::path(rows[1].dir) / "trajectory.h5").string(), 30);
+  CHECK(late.intervals == 30);
+  CHECK(late.s_lead_m == rows[1].s_lead);
+
+  const std::vector<std::string> table = lines_of(fs::path(out) / "table.csv");
+  REQUIRE(table.size() == 3);
+  CHECK(table[0].find(",s_lead[um],s_trail[um],s_trail_over_s_lead[1],wall[s],") != std::string::npos);
+  const std::vector<std::string> dat = lines_of(fs::path(out) / "cell.k_angular.dat");
+  REQUIRE(dat.size() >= 4);
+  CHECK(dat[0] == "# cell.k_angular flailing_ratio_mean flailing_ratio_min flailing_ratio_max seeds");
+  CHECK(dat[2].rfind("5e-18 ", 0) == 0);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    CHECK(fs::exists(fs::path(out) / "cell.k_angular.png"));
+    std::ifstream gp(fs::path(out) / "cell.k_angular.png.gp");
+    std::stringstream b;
+    b << gp.rdbuf();
+    CHECK(b.str().find("1.05 with lines") != std::string::npos);
+  }
+  spec.plot = "alignment";
+  CHECK_THROWS_WITH_AS(check_sweep(spec, "s.toml"), "s.toml: plot: 'alignment' is not allowed; allowed: final_alignment, flailing_ratio",
+                       ScenarioError);
 }

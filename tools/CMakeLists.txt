@@ -11,6 +11,7 @@ add_library(myxo_tools STATIC
   sweep_slurm.cpp
   sweep_collect.cpp
   sweep_names.cpp
+  sweep_flailing.cpp
   precision.cpp
   precision_io.cpp
   precision_plot.cpp

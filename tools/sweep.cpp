@@ -75,6 +75,10 @@ void read_measures(SweepRow& row, const fs::path& dir, const std::string& orient
   row.mean_alignment = get("mean_alignment");
   row.mean_speed_over_vb = get("mean_speed_over_vb");
   row.mean_max_cluster_size = get("mean_max_cluster_size");
+  const FlailingPaths fp = flailing_paths((dir / "trajectory.h5").string(), a.at("options").value("skip_s", 0.0));
+  row.s_lead = fp.s_lead_m;
+  row.s_trail = fp.s_trail_m;
+  row.flailing_ratio = fp.ratio;
   const nlohmann::json s = nlohmann::json::parse(read_text(dir / "summary.json"));
   row.wall_s = s.at("timing").at("wall_s").get<double>();
   const TrajectoryReader r((dir / "trajectory.h5").string());
@@ -99,6 +103,7 @@ std::pair<std::string, std::string> summary_status(const fs::path& dir) {
 void mark_failed(SweepRow& r, const std::string& msg) {
   r.status = failed_status(msg);
   r.final_alignment = r.mean_alignment = r.mean_speed_over_vb = r.mean_max_cluster_size = r.wall_s = kNaN;
+  r.s_lead = r.s_trail = r.flailing_ratio = kNaN;
 }
 
 // True when analysis/analysis.json parses and was made with the spec's skip and orientation.

@@ -25,6 +25,7 @@ void unfinished(SweepRow& r, const std::string& state) {
   r.status = state;
   r.skipped = false;
   r.final_alignment = r.mean_alignment = r.mean_speed_over_vb = r.mean_max_cluster_size = r.wall_s = kNaN;
+  r.s_lead = r.s_trail = r.flailing_ratio = kNaN;
 }
 
 // The state of one run from its files alone; a finished run's measures are read.

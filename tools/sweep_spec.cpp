@@ -184,7 +184,7 @@ std::string sweep_table_header(const SweepSpec& spec) {
     h += "," + output::csv_field(k + (u.empty() ? "" : "[" + u + "]"));
   }
   return h + ",seed,final_alignment[1],mean_alignment[1],mean_speed_over_vb[1],mean_max_cluster_size[cells],"
-             "wall[s],skipped,status";
+             "s_lead[um],s_trail[um],s_trail_over_s_lead[1],wall[s],skipped,status";
 }
 
 void check_sweep(const SweepSpec& spec, const std::string& origin) {
@@ -193,6 +193,8 @@ void check_sweep(const SweepSpec& spec, const std::string& origin) {
     fail(origin, "orientation", "'" + spec.orientation + "' is not allowed", "pole, leading");
   if (!(spec.skip_min >= 0) || !std::isfinite(spec.skip_min))
     fail(origin, "skip", output::number(spec.skip_min) + " is out of range", ">= 0 min");
+  if (spec.plot != "final_alignment" && spec.plot != "flailing_ratio")
+    fail(origin, "plot", "'" + spec.plot + "' is not allowed", "final_alignment, flailing_ratio");
   if (spec.parallel < 0 || spec.parallel > 1024)
     fail(origin, "parallel", std::to_string(spec.parallel) + " is out of range", "0 (all cores) .. 1024");
   std::set<uint64_t> seen_seeds;
@@ -242,7 +244,7 @@ SweepSpec load_sweep(const std::string& path) {
     throw ScenarioError(path + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
                         ": TOML syntax error: " + std::string(e.description()));
   }
-  static const char* allowed = "scenario, seeds, set, skip, orientation, parallel, axes";
+  static const char* allowed = "scenario, seeds, set, skip, orientation, parallel, plot, axes";
   SweepSpec spec;
   bool have_scenario = false;
   for (auto&& [key, node] : t) {
@@ -273,6 +275,9 @@ SweepSpec load_sweep(const std::string& path) {
     } else if (k == "orientation") {
       if (!node.is_string()) fail(path, k, "expected a string", "pole, leading");
       spec.orientation = node.as_string()->get();
+    } else if (k == "plot") {
+      if (!node.is_string()) fail(path, k, "expected a string", "final_alignment, flailing_ratio");
+      spec.plot = node.as_string()->get();
     } else if (k == "parallel") {
       if (!node.is_integer()) fail(path, k, "expected an integer", "0 (all cores) .. 1024");
       const int64_t p = node.as_integer()->get();

@@ -37,7 +37,8 @@ std::string table_text(const SweepSpec& spec, const std::vector<Job>& jobs) {
     t += output::csv_field(fs::path(r.dir).filename().string());
     for (const auto& [k, v] : spec.axes) t += "," + output::csv_field(r.params.at(k));
     t += "," + std::to_string(r.seed) + "," + num(r.final_alignment) + "," + num(r.mean_alignment) + "," +
-         num(r.mean_speed_over_vb) + "," + num(r.mean_max_cluster_size) + "," + num(r.wall_s) + "," +
+         num(r.mean_speed_over_vb) + "," + num(r.mean_max_cluster_size) + "," + num(r.s_lead * 1e6) + "," +
+         num(r.s_trail * 1e6) + "," + num(r.flailing_ratio) + "," + num(r.wall_s) + "," +
          (r.skipped ? "true" : "false") + "," + output::csv_field(r.status) + "\n";
   }
   return t;
@@ -52,6 +53,8 @@ void plot_sweep(const SweepSpec& spec, const std::vector<Job>& jobs, const fs::p
     if (!numeric(display_text(v), x)) return;  // not numeric: no plot
     xs.push_back(x);
   }
+  const bool flailing = spec.plot == "flailing_ratio";
+  auto measure = [&](const SweepRow& r) { return flailing ? r.flailing_ratio : r.final_alignment; };
   // Series: one per combination of the other axes, in spec order.
   std::vector<std::string> labels;
   std::map<std::string, std::map<double, std::vector<double>>> data;  // label -> x -> final alignments
@@ -59,16 +62,16 @@ void plot_sweep(const SweepSpec& spec, const std::vector<Job>& jobs, const fs::p
     std::string label;
     for (size_t a = 1; a < spec.axes.size(); ++a)
       label += (label.empty() ? "" : ", ") + spec.axes[a].first + " = " + j.row.params.at(spec.axes[a].first);
-    if (label.empty()) label = "final alignment";
+    if (label.empty()) label = flailing ? "s_t / s_l" : "final alignment";
     if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels.push_back(label);
     double x;
-    if (j.row.status == "complete" && std::isfinite(j.row.final_alignment) && numeric(j.row.params.at(axis), x))
-      data[label][x].push_back(j.row.final_alignment);
+    if (j.row.status == "complete" && std::isfinite(measure(j.row)) && numeric(j.row.params.at(axis), x))
+      data[label][x].push_back(measure(j.row));
   }
   if (data.empty()) return;  // no finished run: nothing to draw
   const std::string stem = axis;  // e.g. cell.bending
   std::ostringstream dat;
-  dat << "# " << axis << " final_alignment_mean final_alignment_min final_alignment_max seeds\n";
+  dat << "# " << axis << " " << spec.plot << "_mean " << spec.plot << "_min " << spec.plot << "_max seeds\n";
   for (size_t i = 0; i < labels.size(); ++i) {
     dat << "# " << labels[i] << "\n";
     for (const auto& [x, v] : data[labels[i]]) {
@@ -90,17 +93,21 @@ void plot_sweep(const SweepSpec& spec, const std::vector<Job>& jobs, const fs::p
   const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
   const std::string unit = unit_of(axis);
   std::ostringstream g;
-  g << "set terminal png size 900,600\n"
+  g << "set terminal png size 900,600 noenhanced\n"
     << "set output " << gnuplot_quote(png.string()) << "\n"
     << "set xlabel " << gnuplot_quote(axis + (unit.empty() ? "" : " (" + unit + ")")) << "\n"
-    << "set ylabel " << gnuplot_quote("final alignment C (mean over seeds, min/max bars)") << "\n"
-    << "set yrange [-1:1]\nset key outside bottom center horizontal\nset grid\n"
+    << "set ylabel "
+    << gnuplot_quote(flailing ? "s_t / s_l, trailing over leading path length (mean over seeds, min/max bars)"
+                              : "final alignment C (mean over seeds, min/max bars)")
+    << "\n" << (flailing ? "set logscale y\nset yrange [0.9:*]\n" : "set yrange [-1:1]\n")
+    << "set key outside bottom center horizontal\nset grid\n"
     << "set offsets graph 0.05, graph 0.05, 0, 0\n";
   if (lo > 0 && hi / lo >= 10) g << "set logscale x\nset format x \"%.1e\"\n";
   g << "plot ";
   for (size_t i = 0; i < labels.size(); ++i)
     g << (i ? ", \\\n     " : "") << gnuplot_quote(dat_path.string()) << " index " << i
       << " using 1:2:3:4 with yerrorlines pointtype 7 title " << gnuplot_quote(labels[i]);
+  if (flailing) g << ", \\\n     1.05 with lines dashtype 2 linecolor rgb \"gray\" title \"s_t / s_l = 1.05 (thesis B_f criterion)\"";
   g << "\n";
   try {
     output::run_gnuplot(g.str(), png.string());  // the script in <stem>.png.gp, messages in <stem>.png.log

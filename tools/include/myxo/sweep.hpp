@@ -5,6 +5,7 @@
 // second call (resume). docs/SWEEP.md describes the spec, the outputs and the resume rules.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -22,6 +23,7 @@ struct SweepSpec {           // parsed from a TOML spec file
   double skip_min = 0;             // analysis skip (analysis::AnalyzeOptions::skip_s), min
   std::string orientation = "pole";  // pole | leading (analysis orientation)
   int parallel = 0;                // concurrent runs (0 = cores)
+  std::string plot = "final_alignment";  // the plotted measure: final_alignment | flailing_ratio
 };
 
 // Reads and checks a spec file: schema (unknown keys, types, empty or duplicate lists), then the
@@ -46,6 +48,8 @@ struct SweepRow {
   double mean_alignment = 0;         // mean C over the analysed frames
   double mean_speed_over_vb = 0;     // mean cell speed / v_b over the analysed frames
   double mean_max_cluster_size = 0;  // cells
+  double s_lead = 0, s_trail = 0;    // flailing_paths over the analysed frames, m
+  double flailing_ratio = 0;         // s_trail / s_lead (thesis Fig 2.A.1)
   double wall_s = 0;                 // simulation wall time of the last invocation (summary.json)
   std::string status;                // "complete", "pending" or "failed: <message>"
 };
@@ -79,6 +83,22 @@ std::string sweep_spec_path(const std::string& spec);
 // The shipped sweeps (scenarios_dir()/sweeps/*.toml), natural order: name -> the file's first
 // comment line.
 std::vector<std::pair<std::string, std::string>> shipped_sweeps();
+
+// The flailing measure of thesis Fig 2.A.1: s_l and s_t, the path lengths of the leading and the
+// trailing particle, summed over the stored frames from skip_s on (|r(t_k+1) - r(t_k)|, minimum
+// image in a periodic box; the leading end by each interval's starting engine direction), mean
+// over cells; ratio = s_t / s_l (the thesis: a cell flails when s_t / s_l > 1.05 over 1000 s).
+// The frames are the sampling: the thesis figure needs frames of about 1 s. NaN without an interval.
+struct FlailingPaths {
+  double s_lead_m = std::numeric_limits<double>::quiet_NaN();
+  double s_trail_m = std::numeric_limits<double>::quiet_NaN();
+  double ratio = std::numeric_limits<double>::quiet_NaN();
+  double t_first_s = 0, t_last_s = 0;  // the span measured
+  int intervals = 0;
+};
+FlailingPaths flailing_paths(const std::string& trajectory, double skip_s = 0);
+// {"s_lead_um", "s_trail_um", "s_trail_over_s_lead", "from_s", "to_s", "intervals"}, atomically.
+void write_flailing_json(const FlailingPaths& p, const std::string& path);
 
 // Header line of table.csv (units in brackets; axis columns in the scenario's user units).
 std::string sweep_table_header(const SweepSpec& spec);
