@@ -200,6 +200,11 @@ TEST_CASE("shipped sweep specs load") {
   const SweepSpec s = load_sweep(std::string(MYXO_SOURCE_DIR) + "/scenarios/sweeps/fig-2.6-small.toml");
   CHECK(expand_sweep(s).size() == 8);
   CHECK(s.axes[0].first == "cell.bending");
+  CHECK(s.plot == "final_alignment");
+  const SweepSpec f = load_sweep(std::string(MYXO_SOURCE_DIR) + "/scenarios/sweeps/fig-2.A.1.toml");
+  CHECK(f.plot == "flailing_ratio");  // the plot key read from the file
+  CHECK(expand_sweep(f).size() == 33);
+  CHECK(expand_sweep(load_sweep(std::string(MYXO_SOURCE_DIR) + "/scenarios/sweeps/fig-2.6.toml")).size() == 48);
 }
 
 TEST_CASE("a tiny real sweep: table, resume skips, a deleted run is re-run, a partial run resumes") {
