@@ -228,3 +228,33 @@ TEST_CASE("produce --slurm: one array task per movie, each a one-movie `myxo pro
   p.patterns = {"no-such-movie"};
   CHECK_THROWS_AS(write_produce_slurm_script(p, o), std::invalid_argument);
 }
+
+TEST_CASE("--submit: the job id from sbatch --parsable's last line; sbatch's refusal is the error") {
+  Scratch d("submit");
+  const std::string out = (d.dir / "out").string();
+  SlurmOptions o;
+  o.myxo = "/usr/local/bin/myxo";
+  o.spec_path = (d.dir / "spec.toml").string();
+  const SlurmScript sc = write_slurm_script(tiny(), out, o);
+  const fs::path bin = d.dir / "bin";
+  fs::create_directories(bin);
+  auto fake = [&](const std::string& body) {  // a stand-in sbatch first on PATH
+    std::ofstream(bin / "sbatch") << "#!/bin/sh\n" << body << "\n";
+    fs::permissions(bin / "sbatch", fs::perms::owner_all);
+  };
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin";
+  ::setenv("PATH", (bin.string() + ":" + path).c_str(), 1);
+  fake("[ \"$1\" = --parsable ] && [ \"$2\" = '" + sc.path + "' ] || exit 3\necho 'sbatch: warning: no partition'\necho '4242;cluster'");
+  CHECK(submit_slurm_script(sc, out) == "4242");
+  fake("echo 17");
+  CHECK(submit_slurm_script(sc, out) == "17");
+  CHECK(text_of(fs::path(out) / "slurm" / "jobs.txt") == "4242\n17\n");
+  fake("echo 'sbatch: error: Batch job submission failed: Invalid partition name specified' >&2; exit 1");
+  CHECK_THROWS_WITH_AS(submit_slurm_script(sc, out),
+                       "--submit: sbatch failed: sbatch: error: Batch job submission failed: Invalid partition name specified",
+                       std::runtime_error);
+  fs::remove(bin / "sbatch");
+  ::setenv("PATH", bin.string().c_str(), 1);
+  CHECK_THROWS_WITH_AS(submit_slurm_script(sc, out), doctest::Contains("sbatch not found on PATH"), std::runtime_error);
+  ::setenv("PATH", path.c_str(), 1);
+}

@@ -135,14 +135,15 @@ std::string submit_slurm_script(const SlurmScript& script, const std::string& ou
   while (std::fgets(b, sizeof b, p)) text += b;
   const int st = ::pclose(p);
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-  std::replace(text.begin(), text.end(), '\n', ' ');
+  const std::string last = text.substr(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+  std::replace(text.begin(), text.end(), '\n', ' ');  // for the message; warnings may come before the id
   const bool ok = st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0;
   if (!ok && WIFEXITED(st) && WEXITSTATUS(st) == 127)
     throw std::runtime_error("--submit: sbatch not found on PATH (Debian: slurm-client); submit " + script.path +
                              " on the cluster's login node");
   static const std::regex id(R"((\d+)(;.*)?)");
   std::smatch m;
-  if (!ok || !std::regex_match(text, m, id))
+  if (!ok || !std::regex_match(last, m, id))
     throw std::runtime_error("--submit: sbatch failed: " + (text.empty() ? std::string("no output") : text));
   std::ofstream(fs::path(out_dir) / "slurm" / "jobs.txt", std::ios::app) << m[1].str() << "\n";
   return m[1].str();
