@@ -8,12 +8,17 @@ add_library(myxo_tools STATIC
   sweep_spec.cpp
   sweep.cpp
   sweep_table.cpp
+  sweep_slurm.cpp
+  sweep_collect.cpp
+  sweep_names.cpp
+  sweep_flailing.cpp
   precision.cpp
   precision_io.cpp
   precision_plot.cpp
   produce.cpp
   produce_run.cpp
   produce_table.cpp
+  produce_slurm.cpp
   gallery.cpp
   gallery_html.cpp)
 target_include_directories(myxo_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -32,11 +32,19 @@
 #include "sweep_internal.hpp"
 
 namespace myxo {
+namespace fs = std::filesystem;
+
+namespace sweep_detail {
 namespace {
 
-namespace fs = std::filesystem;
-using namespace sweep_detail;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string failed_status(std::string msg) {
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  return "failed: " + msg;
+}
+
+}  // namespace
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -67,6 +75,10 @@ void read_measures(SweepRow& row, const fs::path& dir, const std::string& orient
   row.mean_alignment = get("mean_alignment");
   row.mean_speed_over_vb = get("mean_speed_over_vb");
   row.mean_max_cluster_size = get("mean_max_cluster_size");
+  const FlailingPaths fp = flailing_paths((dir / "trajectory.h5").string(), a.at("options").value("skip_s", 0.0));
+  row.s_lead = fp.s_lead_m;
+  row.s_trail = fp.s_trail_m;
+  row.flailing_ratio = fp.ratio;
   const nlohmann::json s = nlohmann::json::parse(read_text(dir / "summary.json"));
   row.wall_s = s.at("timing").at("wall_s").get<double>();
   const TrajectoryReader r((dir / "trajectory.h5").string());
@@ -87,14 +99,11 @@ std::pair<std::string, std::string> summary_status(const fs::path& dir) {
   }
 }
 
-std::string failed_status(std::string msg) {
-  std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return "failed: " + msg;
-}
 
 void mark_failed(SweepRow& r, const std::string& msg) {
   r.status = failed_status(msg);
   r.final_alignment = r.mean_alignment = r.mean_speed_over_vb = r.mean_max_cluster_size = r.wall_s = kNaN;
+  r.s_lead = r.s_trail = r.flailing_ratio = kNaN;
 }
 
 // True when analysis/analysis.json parses and was made with the spec's skip and orientation.
@@ -188,19 +197,24 @@ void run_one(const SweepSpec& spec, Job& job) {
   row.status = "complete";
 }
 
-}  // namespace
+std::vector<Job> checked_jobs(const SweepSpec& spec, const std::string& out_dir) {
+  check_sweep(spec);
+  std::vector<Job> jobs = expand_jobs(spec, out_dir);
+  std::set<std::string> dirs;  // distinct directories (sanitising could in principle merge two names)
+  for (const Job& j : jobs)
+    if (!dirs.insert(j.row.dir).second) throw ScenarioError("<sweep>: two runs map to the directory " + j.row.dir);
+  return jobs;
+}
+
+}  // namespace sweep_detail
+
+using namespace sweep_detail;
 
 // -------------------------------------------------------------------- run ---
 
 std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& out_dir,
                                 std::function<void(const SweepRow&)> on_done) {
-  check_sweep(spec);
-  std::vector<Job> jobs = expand_jobs(spec, out_dir);
-  {  // distinct directories (sanitising could in principle merge two names)
-    std::set<std::string> dirs;
-    for (const Job& j : jobs)
-      if (!dirs.insert(j.row.dir).second) throw ScenarioError("<sweep>: two runs map to the directory " + j.row.dir);
-  }
+  std::vector<Job> jobs = checked_jobs(spec, out_dir);
   const RunLock lock(out_dir);  // one sweep per folder (table.csv); each run locks its own folder too
   const fs::path table = fs::path(out_dir) / "table.csv";
   std::mutex mu;
