@@ -1,10 +1,16 @@
 #pragma once
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "myxo/precision.hpp"
 
 namespace myxo::cli {
+
+// Thrown from a progress callback to stop a long command on SIGINT/SIGTERM.
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
+};
 
 struct ScenarioArgs {
   std::string scenario = "demo";
