@@ -55,4 +55,10 @@ TEST_CASE("calibrate_bending rejects a cell that cannot bend and a non-positive 
   two.N = 2;
   CHECK_THROWS_AS(calibrate_bending(two, 1e-15), std::invalid_argument);
   CHECK_THROWS_AS(calibrate_bending(CellParams{}, 0.0), std::invalid_argument);
+  // No span (L = W): refused before the Newton iterations, which used to run 20 steps of NaN
+  // (16 s under ASan for N = 98, found by fuzz_scenario) and only then "did not deflect".
+  CellParams flat;
+  flat.N = 98;
+  flat.L = flat.W;
+  CHECK_THROWS_WITH_AS(calibrate_bending(flat, 1e-15), doctest::Contains("length > width"), std::runtime_error);
 }

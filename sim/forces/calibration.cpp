@@ -29,6 +29,10 @@ CantileverResult calibrate_bending(const CellParams& cell, double k_a) {
   if (!(k_a > 0)) throw std::invalid_argument("calibrate_bending: k_a must be > 0");
   const int N = cell.N;
   const double l0 = cell.l0(), span = cell.L - cell.W;
+  // Before any work: a cell no longer than wide has no span to bend (the scenario reader then
+  // names cell.length). Fuzzing found L = W with N = 98 taking 16 s (ASan) in 20 Newton steps of NaN.
+  if (!(span > 0) || !std::isfinite(span) || !(cell.k_l > 0))
+    throw std::runtime_error("calibrate_bending: the cell needs length > width and k_l > 0");
   Population pop;
   pop.resize(1, N);
   for (int i = 0; i < N; ++i) pop.r.row(i) = Eigen::Vector2d(i * l0, 0.0);
