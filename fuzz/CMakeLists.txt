@@ -10,7 +10,8 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "MYXO_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
 set(myxo_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+    -fno-sanitize-recover=undefined
+    -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore.txt)  # Eigen (see the file)
 foreach(lib myxo_scenario myxo_forces myxo_io)
   target_compile_options(${lib} PRIVATE ${myxo_fuzz_flags})
 endforeach()
