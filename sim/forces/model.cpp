@@ -17,6 +17,7 @@ Model::Model(const ModelParams& params)
       grid_needed_ = true;
       grid_reach_ = std::max(grid_reach_, term->reach());
     }
+    if (!biofilm_term_ && term->biofilm()) biofilm_term_ = term.get();
     terms_.push_back(std::move(term));
   }
 }

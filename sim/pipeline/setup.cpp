@@ -6,6 +6,7 @@
 #include "myxo/h5md.hpp"
 #include "myxo/init.hpp"
 #include "myxo/input_file.hpp"
+#include "myxo/laws/substratum.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/units.hpp"
 
@@ -57,6 +58,8 @@ static Population initial_population_of(const Scenario& s, const ModelParams& m)
     }
     case InitKind::Spiral:
       return init::spiral(m.cell, in.cells, box, m.domain.periodic);
+    case InitKind::Dropped:
+      return init::dropped(m.cell, in.cells, box, in.height > 0 ? in.height : init::dropped_height(m.cell, in.cells, box), rng);
     case InitKind::H5md: {
       if (const std::string why = input_file::problem(in.file, UINTMAX_MAX); !why.empty())
         throw ScenarioError(in.file + ": " + why);  // HDF5 would block on a FIFO
@@ -86,7 +89,11 @@ static Population initial_population_of(const Scenario& s, const ModelParams& m)
 
 Population initial_population(const Scenario& s, const ModelParams& m) {
   try {
-    return initial_population_of(s, m);
+    Population p = initial_population_of(s, m);
+    if (scene_dim(m) == 3) return init::on_substratum(p, m.cell.W);  // 2D starts lie on the substratum (6.2)
+    if (p.dim() == 3)
+      throw ScenarioError(s.init.file + ": the frame is 3D; set model.dim = 3 (docs/MODEL.md D68)");
+    return p;
   } catch (const ScenarioError& e) {  // name the scenario and the key too: "<scenario>: init.file: <file>: ..."
     throw ScenarioError((s.source.empty() ? std::string("<scenario>") : s.source) + ": init.file: " + e.what());
   }

@@ -6,6 +6,11 @@ void DistributedEngine::add(const ForceContext& ctx, int first, int last, Positi
   const int N = ctx.pop.N;
   const double f = F_ / N;
   with_dim(F.cols(), [&](auto D) {
+    if (const std::vector<uint8_t>* in = ctx.biofilm) {  // 3D: none on particles outside the biofilm (6.2)
+      for (int p = first * N; p < last * N; ++p)
+        if ((*in)[static_cast<size_t>(p)]) at<D.value>(F, p) += f * at<D.value>(ctx.axes.t, p);
+      return;
+    }
     for (int p = first * N; p < last * N; ++p) at<D.value>(F, p) += f * at<D.value>(ctx.axes.t, p);
   });
 }
@@ -14,6 +19,7 @@ void RearEngine::add(const ForceContext& ctx, int first, int last, Positions& F)
   with_dim(F.cols(), [&](auto D) {
     for (int c = first; c < last; ++c) {
       const int p = ctx.pop.row(c, ctx.pop.trail(c));
+      if (ctx.biofilm && !(*ctx.biofilm)[static_cast<size_t>(p)]) continue;  // outside the biofilm (6.2)
       at<D.value>(F, p) += F_ * at<D.value>(ctx.axes.t, p);
     }
   });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "myxo/laws/substratum.hpp"
 #include "myxo/units.hpp"
 
 namespace myxo::check {
@@ -98,6 +99,10 @@ void cross_keys(const Scenario& s, const std::string& o) {
     fail(o, "init.cells", std::to_string(in.cells) + " cells with init.kind = \"two-random\"", "2 for two-random");
   if ((in.kind == InitKind::H5md || in.kind == InitKind::Csv) && in.file.empty())
     fail(o, "init.file", "missing (init.kind = \"h5md\" or \"csv\" needs a file)", schema::allowed("init.file"));
+  if (in.kind == InitKind::Dropped && scene_dim(s.model) != 3)
+    fail(o, "init.kind", "\"dropped\" needs model.dim = 3", schema::allowed("init.kind"));
+  if (in.kind == InitKind::Dropped && !s.model.domain.periodic)
+    fail(o, "init.kind", "\"dropped\" needs domain.kind = \"periodic\"", schema::allowed("init.kind"));
   const OutputParams& out = s.output;
   if (!(out.frame_interval <= out.duration))
     fail(o, "output.frame_interval",

@@ -71,13 +71,14 @@ const char* init_kind_text(InitKind k) {
     case InitKind::Spiral: return "spiral";
     case InitKind::H5md: return "h5md";
     case InitKind::Csv: return "csv";
+    case InitKind::Dropped: return "dropped";
   }
   return "random";
 }
 
 InitKind init_kind(const std::string& v) {
   for (InitKind k : {InitKind::Straight, InitKind::TwoRandom, InitKind::Random, InitKind::AlignedRandom,
-                     InitKind::AlignedPacked, InitKind::Spiral, InitKind::H5md, InitKind::Csv})
+                     InitKind::AlignedPacked, InitKind::Spiral, InitKind::H5md, InitKind::Csv, InitKind::Dropped})
     if (v == init_kind_text(k)) return k;
   return InitKind::Csv;
 }
@@ -135,7 +136,7 @@ std::vector<SKey> core_keys() {
                                  "a cell whose head is in a head-to-tail interaction (d < W + d_g from a tail, "
                                  "guiding.distance, guiding.form) does not reverse; its clock restarts")));
 
-  k.push_back(string_choice("init.kind", {"straight", "two-random", "random", "aligned-random", "aligned-packed", "spiral", "h5md", "csv"},
+  k.push_back(string_choice("init.kind", {"straight", "two-random", "random", "aligned-random", "aligned-packed", "spiral", "h5md", "csv", "dropped"},
                             [](S& s) -> std::string { return init_kind_text(s.init.kind); }, "2.3", "initial configuration"));
   k.back().set = [](S& s, const KeyValue& v) { s.init.kind = init_kind(std::get<std::string>(v)); };
   k.push_back(int_key<S>("init.cells", Range::between(1, 1000000), [](S& s) -> int& { return s.init.cells; }, "2.3",
@@ -152,6 +153,9 @@ std::vector<SKey> core_keys() {
                           "aligned kinds: each cell heads +x or -x at random (false: all +x)"));
   k.push_back(text_key("init.file", "path (relative to the scenario file), required for h5md, csv",
                        "h5md / csv: the file to start from", [](S& s) -> std::string& { return s.init.file; }));
+  k.push_back(optional_real("init.height", unit::um, Range::positive(), [](S& s) -> double& { return s.init.height; }, 0.0,
+                            "dropped: top of the slab the cells start in (default: 0.01 cells/um^3 over the box, docs/MODEL.md D68)"));
+  k.back().thesis = "6.2";
   k.push_back(int_key<S>("init.frame", Range::at_least(-1), [](S& s) -> int& { return s.init.frame; }, "",
                          "h5md: frame index", "-1: last frame"));
   k.back().range.hi = std::numeric_limits<int>::max();

@@ -8,6 +8,7 @@
 //   - its entry in summary.json's "parameters" (the SI values of its keys).
 // Model (model.hpp), the scenario schema, docs/SCENARIOS.md's key tables (checked by
 // test_scenario), the energies and summary.json all come from here.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <set>
@@ -30,6 +31,9 @@ struct ForceContext {
   const Positions& r;        // positions being evaluated (an integrator stage)
   const BodyAxes& axes;      // tangents and normals at r
   const NeighbourGrid* grid; // broad phase, built at r (nullptr if no term needs it)
+  // Per particle, 1 if it is in the biofilm at r (thesis 6.2; SurfaceTension's, 3D scenes only):
+  // the engines leave the others out. nullptr: every particle is (2D scenes).
+  const std::vector<uint8_t>* biofilm = nullptr;
 };
 
 // One constructed force term of a scene. Terms are evaluated cell by cell: a term writes only
@@ -64,6 +68,8 @@ class ForceTerm {
   // reach of the scene's terms).
   virtual bool needs_grid() const { return false; }
   virtual double reach() const { return 0; }
+  // The biofilm membership this term computes in prepare() (ForceContext::biofilm), or nullptr.
+  virtual const std::vector<uint8_t>* biofilm() const { return nullptr; }
 };
 
 // sum over cells [first, last) and particles i of f(|r_{i+gap} - r_i|), in a fixed order: the

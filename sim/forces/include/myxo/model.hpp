@@ -85,12 +85,13 @@ class Model {
   void prepare(const Population& pop, const Positions& r);
   void accumulate(const Population& pop, const Positions& r, int first, int last);
   ForceContext context(const Population& pop, const Positions& r) const {
-    return {pop, r, axes_, grid_needed_ ? &grid_ : nullptr};
+    return {pop, r, axes_, grid_needed_ ? &grid_ : nullptr, biofilm_term_ ? biofilm_term_->biofilm() : nullptr};
   }
 
   ModelParams p_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
   AnisotropicDrag drag_;
+  const ForceTerm* biofilm_term_ = nullptr;  // the term that computes the biofilm (3D scenes)
   bool grid_needed_ = false;  // some term reads the broad phase
   double grid_reach_ = 0;     // the largest reach of the terms that read it (m)
   NeighbourGrid grid_;

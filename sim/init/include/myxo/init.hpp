@@ -33,6 +33,18 @@ Population aligned_packed(const CellParams& cell, int cells, double box, Rng& rn
 inline constexpr double kSpiralArmSpacing = 1.1;  // turns 1.1 W apart: a 0.05 um gap between them
 inline constexpr double kSpiralPoleGap = 0.1e-6;  // m: inside the guiding gap d_g = 0.25 um
 Population spiral(const CellParams& cell, int cells, double box, bool periodic = true);
+// The 3D model (thesis 6.2, docs/MODEL.md D68). A 2D configuration laid on the substratum: z = W/2
+// for every particle (a 3D population is returned unchanged).
+Population on_substratum(const Population& flat, double W);
+// `cells` straight cells "dropped": random positions in the periodic box of side `box`, random 3D
+// orientations (uniform on the sphere), every particle between z = W/2 and z = height, no two
+// segments closer than W; engine directions random. Throws if they do not fit.
+Population dropped(const CellParams& cell, int cells, double box, double height, Rng& rng);
+// The slab the dropped cells fill when init.height is not given: W/2 + the height holding
+// kDroppedDensity cells per volume over the box (at least L): 0.01 cells/um^3, dilute enough for
+// random addition of randomly oriented rods, the pile landing within about a minute (D68).
+inline constexpr double kDroppedDensity = 0.01e18;  // cells per m^3
+double dropped_height(const CellParams& cell, int cells, double box);
 // Positions (m, row-major cells*N x 2) and directions from a file or a frame.
 Population from_positions(int N, const std::vector<double>& xy, const std::vector<int>& direction);
 Population from_frame(const Frame& frame);

@@ -28,6 +28,7 @@ enum class InitKind {
   Spiral,         // one spirally arranged aggregate (5.3, docs/MODEL.md D32)
   H5md,           // a frame of an H5MD trajectory
   Csv,            // CSV of particle positions: cell, particle, x, y (um) + engine direction
+  Dropped,        // 3D: random 3D orientations above the substratum (6.2, 6.3; model.dim = 3)
 };
 
 struct InitParams {
@@ -39,6 +40,7 @@ struct InitParams {
   bool random_direction = false;  // Aligned*: true: each cell heads +x or -x at random; false: all +x
   std::string file;               // H5md / Csv: path, relative to the scenario file
   int frame = -1;                 // H5md: frame index (-1: last)
+  double height = 0;              // Dropped: top of the slab the cells are placed in, m (0: automatic)
 };
 
 struct OutputParams {

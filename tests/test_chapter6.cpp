@@ -1,0 +1,177 @@
+// Chapter 6, the 3D model's additions (thesis 6.2; docs/MODEL.md D65-D69): the substratum
+// reaction, the biofilm membership and the pseudo surface tension, the 3D starts, and the shipped
+// Movie 6.x scenarios.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "myxo/biofilm.hpp"
+#include "myxo/init.hpp"
+#include "myxo/laws/substratum.hpp"
+#include "myxo/laws/surface_tension.hpp"
+#include "myxo/model.hpp"
+#include "myxo/simulation.hpp"
+#include "support/test_support.hpp"
+
+using namespace myxo;
+
+namespace {
+constexpr double um = 1e-6;
+
+// Table 2.1 cells on the open plane, no reversals, the 3D model (model.dim = 3).
+ModelParams open_3d() {
+  ModelParams m = test::open_plane("dopri5");
+  m.law_values[dim_key::dim] = 3;
+  return m;
+}
+
+// Particle p's biofilm membership at pop.r, through the Model's own evaluation.
+std::vector<uint8_t> membership(const ModelParams& m, const Population& pop) {
+  NeighbourGrid grid;
+  const BiofilmRule rule = biofilm_rule(m);
+  grid.build(pop, pop.r, rule.W + rule.d_e, rule.box);
+  Biofilm film(rule);
+  std::vector<uint8_t> in;
+  film.compute(pop, pop.r, grid, in);
+  return in;
+}
+
+// A straight cell along x with its axis at height z: particle 0 at (x0, y0), the rest along -x.
+void place(Population& p, int c, double x0, double y0, double z, double slope = 0) {
+  const double l0 = CellParams().l0();
+  for (int i = 0; i < p.N; ++i) p.r.row(c * p.N + i) << x0 - i * l0 * std::cos(slope), y0, z + i * l0 * std::sin(slope);
+}
+}  // namespace
+
+TEST_CASE("model.dim = 3 builds Substratum and SurfaceTension; a 2D scene builds neither") {
+  const ModelParams m2 = test::open_plane("dopri5"), m3 = open_3d();
+  const auto t2 = Model(m2).term_names(), t3 = Model(m3).term_names();
+  for (const char* law : {"Substratum", "SurfaceTension"}) {
+    CHECK(std::find(t2.begin(), t2.end(), law) == t2.end());
+    CHECK(std::find(t3.begin(), t3.end(), law) != t3.end());
+  }
+  ModelParams off = m3;
+  off.law_values[surface_key::enabled] = 0;
+  const auto t = Model(off).term_names();
+  CHECK(std::find(t.begin(), t.end(), "SurfaceTension") == t.end());
+  CHECK(substratum_stiffness(m3) == m3.cell.k_c);  // k^r = k^c (6.2)
+}
+
+TEST_CASE("the substratum reaction: k^r (W/2 - r_z) upwards below W/2, nothing above; its energy's gradient") {
+  ModelParams m = open_3d();
+  m.law_values[surface_key::enabled] = 0;
+  Population p;
+  p.resize(1, m.cell.N, 3);
+  place(p, 0, 0, 0, 0.2 * um);  // 0.05 um into the plane
+  p.r(3, 2) = 0.3 * um;         // one particle above W/2: no reaction
+  const Substratum sub(substratum_stiffness(m), m.cell.W);
+  BodyAxes ax;
+  Positions F = Positions::Zero(p.r.rows(), 3);
+  sub.add(ForceContext{p, p.r, ax, nullptr}, 0, 1, F);
+  CHECK(F(0, 2) == doctest::Approx(m.cell.k_c * 0.05 * um));
+  CHECK(F(0, 0) == 0);
+  CHECK(F(3, 2) == 0);
+  const double h = 1e-12;
+  Positions r1 = p.r, r2 = p.r;
+  r1(0, 2) += h;
+  r2(0, 2) -= h;
+  const double dE = (*sub.energy(ForceContext{p, r1, ax, nullptr}, 0, 1) - *sub.energy(ForceContext{p, r2, ax, nullptr}, 0, 1)) / (2 * h);
+  CHECK(-dE == doctest::Approx(F(0, 2)).epsilon(1e-6));
+}
+
+TEST_CASE("a free cell on the substratum glides at v_b and stays at z = W/2 (1%)") {
+  const ModelParams m = open_3d();
+  const Population p = init::on_substratum(init::straight(m.cell, 0.0, 0.0), m.cell.W);
+  Simulation sim(m, p, 1, 1);
+  const double T = 60;
+  sim.advance_to(T);
+  const Positions& r = sim.population().r;
+  const double dx = r(0, 0) - p.r(0, 0);
+  MESSAGE("free cell: " << dx / T / m.cell.v_b << " v_b, z in [" << r.col(2).minCoeff() / um << ", "
+                        << r.col(2).maxCoeff() / um << "] um");
+  CHECK(dx / T == doctest::Approx(m.cell.v_b).epsilon(0.01));
+  for (Eigen::Index i = 0; i < r.rows(); ++i) CHECK(std::abs(r(i, 2) - 0.5 * m.cell.W) <= 0.01 * 0.5 * m.cell.W);
+  CHECK(std::abs(r(0, 1)) < 1e-3 * um);
+}
+
+TEST_CASE("a lifted cell has no engine, falls under -k^s F^e/N z-hat, lands within d_e of the substratum and glides on") {
+  const ModelParams m = open_3d();
+  Population p = init::on_substratum(init::straight(m.cell, 0.0, 0.0), m.cell.W);
+  p.r.col(2).setConstant(2 * um);
+  for (uint8_t in : membership(m, p)) CHECK(in == 0);  // floating alone: out of the biofilm
+  Model model(m);
+  Positions v;
+  model.velocity(p, p.r, v);
+  const double fall = 20 * (m.cell.F_e / m.cell.N) / m.cell.zeta_n();  // k^s F^e/N over the normal drag: 10 v_b
+  for (Eigen::Index i = 0; i < v.rows(); ++i) {
+    CHECK(std::abs(v(i, 0)) < 1e-9 * m.cell.v_b);  // no engine
+    CHECK(v(i, 2) == doctest::Approx(-fall).epsilon(1e-9));
+  }
+  Simulation sim(m, p, 1, 1);
+  sim.advance_to(10);  // 1.75 um at 10 v_b = 2.6 s
+  const Positions& r = sim.population().r;
+  const double top = 0.5 * m.cell.W + 0.05 * um;
+  CHECK(r.col(2).maxCoeff() < top);
+  CHECK(r.col(2).minCoeff() >= 0.5 * m.cell.W - 1e-3 * um);
+  const double x10 = r(0, 0);
+  sim.advance_to(40);
+  const double speed = (sim.population().r(0, 0) - x10) / 30;
+  MESSAGE("landed: z in [" << r.col(2).minCoeff() / um << ", " << r.col(2).maxCoeff() / um << "] um, then " << speed / m.cell.v_b << " v_b");
+  CHECK(speed == doctest::Approx(m.cell.v_b).epsilon(0.01));
+}
+
+TEST_CASE("biofilm: a cell resting on another is in it, a cell floating alone is not, nor one 0.1 um above") {
+  const ModelParams m = open_3d();
+  const double W = m.cell.W;
+  Population p;
+  p.resize(2, m.cell.N, 3);
+  place(p, 0, 0, 0, 0.5 * W);      // on the substratum
+  place(p, 1, 0, 0, 0.5 * W + W);  // resting on it (d = W)
+  auto in = membership(m, p);
+  // Parallel segments meet at the closest points' P = 0 end: particles 0..8 of the upper cell touch
+  // the lower cell; particle 9 (only in segment 8, whose contacts are all at its P = 0 end) touches
+  // nothing and is outside: the thesis's segment-wise rule, kept as it is (docs/MODEL.md D66).
+  for (int i = 0; i < m.cell.N; ++i) CHECK(in[static_cast<size_t>(i)] == 1);
+  for (int i = 0; i + 1 < m.cell.N; ++i) CHECK(in[static_cast<size_t>(m.cell.N + i)] == 1);
+  CHECK(in[static_cast<size_t>(2 * m.cell.N - 1)] == 0);
+  place(p, 1, 0, 0, 0.5 * W + W + 0.04 * um);  // a gap of 0.04 um < d_e: still in
+  in = membership(m, p);
+  CHECK(in[static_cast<size_t>(m.cell.N)] == 1);
+  place(p, 1, 0, 0, 0.5 * W + W + 0.1 * um);  // 0.1 um > d_e: floating
+  in = membership(m, p);
+  for (int i = 0; i < m.cell.N; ++i) CHECK(in[static_cast<size_t>(m.cell.N + i)] == 0);
+  // A cell on the cell on the substratum, beside the upper one (d = W from it, 0.71 W from the
+  // lowest): a chain through two other cells.
+  Population q;
+  q.resize(3, m.cell.N, 3);
+  place(q, 0, 0, 0, 0.5 * W);
+  place(q, 1, 0, 0, 1.5 * W);
+  place(q, 2, 0, W, 1.5 * W);
+  in = membership(m, q);
+  CHECK(in[static_cast<size_t>(2 * m.cell.N)] == 1);
+}
+
+TEST_CASE("biofilm: the same-cell rule stops a zigzag chain up two cells side by side (6.2)") {
+  // Two parallel cells side by side (W apart in y), the second shifted half a segment along the
+  // axis, tilted 20 degrees up from particle 0 of the first, which alone touches the substratum.
+  // Every particle of one cell touches two of the other (a ladder): without the rule the chain
+  // X0 -> Y0 -> X1 -> Y1 -> ... would hold both cells in the biofilm by one end (the thesis's case).
+  const ModelParams m = open_3d();
+  const double W = m.cell.W, l0 = m.cell.l0(), th = 20 * M_PI / 180;
+  Population p;
+  p.resize(2, m.cell.N, 3);
+  for (int i = 0; i < m.cell.N; ++i) {
+    p.r.row(i) << i * l0 * std::cos(th), 0, 0.5 * W + i * l0 * std::sin(th);
+    const double a = (i + 0.5) * l0;
+    p.r.row(m.cell.N + i) << a * std::cos(th), W, 0.5 * W + a * std::sin(th);
+  }
+  const auto in = membership(m, p);
+  CHECK(in[0] == 1);                                  // the root
+  CHECK(in[static_cast<size_t>(m.cell.N)] == 1);      // Y0: one contact from the root
+  int others = 0;
+  for (int k = 0; k < 2 * m.cell.N; ++k) others += k != 0 && k != m.cell.N && in[static_cast<size_t>(k)];
+  CHECK(others == 0);                                 // X1 would need the chain X0 -> Y0 -> X1
+}
