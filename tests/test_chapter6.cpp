@@ -13,6 +13,8 @@
 #include "myxo/laws/substratum.hpp"
 #include "myxo/laws/surface_tension.hpp"
 #include "myxo/model.hpp"
+#include "myxo/pipeline.hpp"
+#include "myxo/scenario.hpp"
 #include "myxo/simulation.hpp"
 #include "support/test_support.hpp"
 
@@ -174,4 +176,89 @@ TEST_CASE("biofilm: the same-cell rule stops a zigzag chain up two cells side by
   int others = 0;
   for (int k = 0; k < 2 * m.cell.N; ++k) others += k != 0 && k != m.cell.N && in[static_cast<size_t>(k)];
   CHECK(others == 0);                                 // X1 would need the chain X0 -> Y0 -> X1
+}
+
+namespace {
+struct MovieRow {
+  const char* name;
+  double k_a;        // N*m: very flexible 1e-18 ... very rigid 1e-15 (B = 7e-25 ... 6e-22 J*m, D10)
+  double F_max_pN;   // active following's F^g_max, 0: no guiding
+  InitKind start;
+};
+constexpr double VF = 1e-18, FL = 1e-17, RI = 1e-16, VR = 1e-15;
+// MOVIES.md, Chapter 6.
+const MovieRow kMovies[] = {
+    {"6.1", VR, 0, InitKind::Random},        {"6.2", VF, 200, InitKind::Random},
+    {"6.3", FL, 200, InitKind::Random},      {"6.4", VR, 200, InitKind::Spiral},
+    {"6.5", RI, 200, InitKind::Spiral},      {"6.6", FL, 200, InitKind::Spiral},
+    {"6.7", VF, 200, InitKind::Spiral},      {"6.8", VR, 1000, InitKind::Spiral},
+    {"6.9", RI, 1000, InitKind::Spiral},     {"6.10", FL, 1000, InitKind::Spiral},
+    {"6.11", VF, 1000, InitKind::Spiral},    {"6.12", VF, 200, InitKind::Dropped},
+    {"6.13", FL, 200, InitKind::Dropped},
+};
+std::string movie_path(const char* name) { return std::string(MYXO_SOURCE_DIR) + "/scenarios/movie-" + name + ".toml"; }
+}  // namespace
+
+TEST_CASE("Movie 6.x scenarios carry the thesis's Chapter 6 parameters (MOVIES.md, 6.2, 6.A)") {
+  for (const MovieRow& row : kMovies) {
+    const std::string movie = row.name;
+    CAPTURE(movie);
+    const Scenario s = load_scenario(movie_path(row.name));
+    const ModelParams& m = s.model;
+    const bool high = row.start == InitKind::Dropped;
+    CHECK(scene_dim(m) == 3);
+    CHECK(m.cell.k_a == doctest::Approx(row.k_a).epsilon(0.01));
+    CHECK(m.cell.k_c == doctest::Approx(high ? 2e-3 : 1e-2));
+    CHECK(substratum_stiffness(m) == m.cell.k_c);  // k^r = k^c
+    CHECK(law_value(m, surface_key::enabled, 0) == 1);
+    CHECK(law_value(m, surface_key::scale, 0) == 20);
+    CHECK(law_value(m, surface_key::separation, 0) == doctest::Approx(0.05e-6));
+    CHECK((law_value(m, "guiding.active_following", 0) != 0) == (row.F_max_pN > 0));
+    CHECK(law_value(m, "guiding.head_tail_adhesion", 0) == 0);
+    CHECK(law_value(m, "guiding.passive_following", 0) == 0);
+    if (row.F_max_pN > 0) CHECK(law_value(m, "guiding.max_force", 0) == doctest::Approx(row.F_max_pN * 1e-12));
+    CHECK(s.init.kind == row.start);
+    const double density = s.init.cells / (m.domain.side * m.domain.side) * 1e-4;  // cm^-2
+    CHECK(density == doctest::Approx(high ? 4e7 : 5e6).epsilon(1e-9));
+    CHECK_FALSE(m.reversal.enabled);
+    CHECK_FALSE(m.restriction.enabled);
+    CHECK(m.cell.engine == EngineKind::Distributed);
+    CHECK(m.cell.F_e == doctest::Approx(100e-12));
+    CHECK(s.output.view == "perspective");
+  }
+}
+
+TEST_CASE("Movie 6.x scenarios run: 40 cells for 1 s each, in 3D, with every Chapter 6 term") {
+  for (const MovieRow& row : kMovies) {
+    const std::string movie = row.name;
+    CAPTURE(movie);
+    Scenario s = load_scenario(movie_path(row.name));
+    apply_overrides(s, {"init.cells=40", "output.duration=0.2", "output.frame_interval=0.1"});
+    const Population p = initial_population(s, s.model);
+    REQUIRE(p.dim() == 3);
+    if (row.start == InitKind::Dropped) {
+      CHECK(p.r.col(2).minCoeff() >= 0.5 * s.model.cell.W);
+      CHECK(init::min_separation(p, s.model.domain.side) >= s.model.cell.W * (1 - 1e-9));  // (i, i+2 of a cell: l0 = W)
+    } else {
+      CHECK(p.r.col(2).minCoeff() == 0.5 * s.model.cell.W);
+      CHECK(p.r.col(2).maxCoeff() == 0.5 * s.model.cell.W);
+    }
+    Simulation sim(s.model, p, s.seed, 1);
+    const auto terms = sim.force_terms();
+    for (const char* name : {"Substratum", "SurfaceTension", "SegmentContact"})
+      CHECK(std::find(terms.begin(), terms.end(), name) != terms.end());
+    CHECK((std::find(terms.begin(), terms.end(), "ActiveFollowing") != terms.end()) == (row.F_max_pN > 0));
+    REQUIRE_NOTHROW(sim.advance_to(1.0));
+    CHECK(sim.time() == 1.0);
+    const Positions& r = sim.population().r;
+    CHECK(r.allFinite());
+    CHECK(r.col(2).minCoeff() > 0.4 * s.model.cell.W);  // none pushed through the substratum
+  }
+}
+
+TEST_CASE("init.kind = dropped needs model.dim = 3; a 3D frame needs model.dim = 3") {
+  CHECK(test::contains(test::error_of([] { parse_scenario("[init]\nkind = \"dropped\"\ncells = 10\n", "x.toml"); }),
+                       "x.toml: init.kind: \"dropped\" needs model.dim = 3"));
+  CHECK(test::error_of([] { parse_scenario("[model]\ndim = 4\n", "x.toml"); }) ==
+        "x.toml: model.dim: 4 is out of range; allowed: 2 .. 3");
 }
