@@ -14,6 +14,7 @@
 #include "myxo/laws/surface_tension.hpp"
 #include "myxo/model.hpp"
 #include "myxo/pipeline.hpp"
+#include "myxo/rng.hpp"
 #include "myxo/scenario.hpp"
 #include "myxo/simulation.hpp"
 #include "support/test_support.hpp"
@@ -261,4 +262,66 @@ TEST_CASE("init.kind = dropped needs model.dim = 3; a 3D frame needs model.dim =
                        "x.toml: init.kind: \"dropped\" needs model.dim = 3"));
   CHECK(test::error_of([] { parse_scenario("[model]\ndim = 4\n", "x.toml"); }) ==
         "x.toml: model.dim: 4 is out of range; allowed: 2 .. 3");
+}
+
+namespace {
+// Thesis 2.3's two-cell collision for one geometry: cell 1 heads at `angle` into the middle of cell
+// 0 (its leading particle 0.1 um below cell 0's axis), both on the substratum; C_t2 after T.
+// jitter > 0: each particle starts up to `jitter` above W/2 (uniform; within d_e it still touches).
+double collision_stability(ModelParams m, double angle, double T, bool three_d, double* zmax = nullptr,
+                           double jitter = 0) {
+  if (three_d) m.law_values[dim_key::dim] = 3;
+  const CellParams& c = m.cell;
+  Population p;
+  p.resize(2, c.N);
+  const double mid = -0.5 * (c.N - 1) * c.l0();
+  const Eigen::Vector2d u(std::cos(angle), std::sin(angle)), head(mid, -0.1e-6 - c.W);
+  for (int i = 0; i < c.N; ++i) {
+    p.r.row(i) = Eigen::RowVector2d(-i * c.l0(), 0);
+    p.r.row(c.N + i) = (head - i * c.l0() * u).transpose();
+  }
+  if (three_d) p = init::on_substratum(p, c.W);
+  Rng rng(7);
+  if (three_d)
+    for (Eigen::Index i = 0; i < p.r.rows(); ++i) p.r(i, 2) += rng.uniform(0, jitter);
+  auto pole = [&](const Population& q, int k) {
+    const Eigen::Vector2d o(q.r(k * c.N, 0) - q.r(k * c.N + c.N - 1, 0), q.r(k * c.N, 1) - q.r(k * c.N + c.N - 1, 1));
+    return Eigen::Vector2d(o.normalized());
+  };
+  Simulation sim(m, p, 1, 1);
+  sim.advance_to(T);
+  double C = 0;
+  for (int k = 0; k < 2; ++k) {
+    const double cs = pole(p, k).dot(pole(sim.population(), k));
+    C += 0.5 * (2 * cs * cs - 1);
+  }
+  if (zmax) *zmax = three_d ? sim.population().r.col(2).maxCoeff() : 0;
+  return C;
+}
+}  // namespace
+
+TEST_CASE("two rigid cells colliding on the substratum: the same orientational stability in 2D and 3D (6.3, Fig 6.1C)") {
+  // Very rigid and rigid cells (k^a = 1e-15, 1e-16 N*m), Table 2.1 otherwise, collisions at 30, 60
+  // and 90 degrees for 90 s (6 um of gliding: the collision is over). Started exactly at z = W/2,
+  // every force stays in the plane: the 3D run is the 2D one (1e-12). Started rough (each particle
+  // up to 0.02 um above W/2, inside d_e), the contacts push out of the plane too; tolerance 0.05 in
+  // C_t2 per collision (C_t2 spans -1 .. 1; Fig 6.1C's 2D and 3D points for rigid cells differ by
+  // about that).
+  ModelParams m = test::open_plane("dopri5");
+  for (double k_a : {1e-15, 1e-16}) {
+    m.cell.k_a = k_a;
+    for (double deg : {30.0, 60.0, 90.0}) {
+      CAPTURE(k_a);
+      CAPTURE(deg);
+      double zmax = 0;
+      const double c2 = collision_stability(m, deg * M_PI / 180, 90, false);
+      const double flat = collision_stability(m, deg * M_PI / 180, 90, true);
+      const double c3 = collision_stability(m, deg * M_PI / 180, 90, true, &zmax, 0.02e-6);
+      MESSAGE("k^a " << k_a << ", " << deg << " deg: C_t2 2D " << c2 << ", 3D flat " << flat << ", 3D rough " << c3
+                     << ", highest particle " << zmax * 1e6 << " um");
+      CHECK(c2 < 0.999);  // the collision turned a cell: the comparison is not of two free cells
+      CHECK(std::abs(flat - c2) <= 1e-12);
+      CHECK(std::abs(c3 - c2) <= 0.05);
+    }
+  }
 }
