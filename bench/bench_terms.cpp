@@ -9,6 +9,10 @@
 // over repeats and the ratio model / minimal; then the same for whole runs (Simulation with
 // dopri5 against Dopri5 driving the minimal right-hand side).
 //
+// Then the 3D model's cost (thesis 6.2): the same population with contacts on, as a 2D scene and
+// laid on the substratum as a 3D one (model.dim = 3: Substratum, SurfaceTension and the biofilm
+// membership of every evaluation; also without SurfaceTension), per evaluation and per dopri5 step.
+//
 // Usage: bench_terms [repeats=7] [evaluations=2000] [cells=500] [--only model|minimal|none]
 // --only: one variant, one repeat, no runs (for valgrind --tool=callgrind instruction counts;
 // "none" is the set-up alone, to subtract).
@@ -25,6 +29,8 @@
 
 #include "myxo/dopri5.hpp"
 #include "myxo/init.hpp"
+#include "myxo/laws/substratum.hpp"
+#include "myxo/laws/surface_tension.hpp"
 #include "myxo/model.hpp"
 #include "myxo/simulation.hpp"
 
@@ -121,6 +127,48 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The same population with contacts: 2D, 3D on the substratum, 3D without the surface tension.
+void dim3_cost(const Population& flat, int repeats, int evals) {
+  ModelParams m2 = plain(flat.cells());
+  m2.contacts = true;
+  ModelParams m3 = m2, m3_bare = m2;
+  m3.law_values[dim_key::dim] = 3;
+  m3_bare.law_values[dim_key::dim] = 3;
+  m3_bare.law_values[surface_key::enabled] = 0;
+  const Population lifted = init::on_substratum(flat, m2.cell.W);
+  struct Variant {
+    const char* name;
+    const ModelParams* m;
+    const Population* pop;
+    std::vector<double> eval, run;
+    long steps = 0;
+  } vs[] = {{"2D", &m2, &flat, {}, {}}, {"3D", &m3, &lifted, {}, {}}, {"3D, no SurfaceTension", &m3_bare, &lifted, {}, {}}};
+  for (int rep = 0; rep < repeats; ++rep)
+    for (Variant& v : vs) {  // interleaved: machine load hits all alike
+      Model model(*v.m);
+      Positions out;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < evals / 4; ++k) model.velocity(*v.pop, v.pop->r, out);
+      v.eval.push_back(seconds_since(t0) / (evals / 4));
+    }
+  const double sim_s = 2.0;
+  for (int rep = 0; rep < std::max(1, repeats / 2); ++rep)
+    for (Variant& v : vs) {
+      Simulation sim(*v.m, *v.pop, 1, 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.advance_to(sim_s);
+      v.run.push_back(seconds_since(t0));
+      v.steps = sim.stats().accepted;
+    }
+  std::printf("\n3D model (contacts on, %d cells, 3D laid at z = W/2):\n", flat.cells());
+  std::printf("%-24s %14s %10s %14s %10s %10s\n", "", "rhs (median)", "/ 2D", "run step", "/ 2D", "steps");
+  for (const Variant& v : vs) {
+    const double step = median(v.run) / std::max(1L, v.steps), step2 = median(vs[0].run) / std::max(1L, vs[0].steps);
+    std::printf("%-24s %11.2f us %10.3f %11.2f us %10.3f %10ld\n", v.name, 1e6 * median(v.eval),
+                median(v.eval) / median(vs[0].eval), 1e6 * step, step / step2, v.steps);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -206,5 +254,6 @@ int main(int argc, char** argv) {
   std::printf("%-34s %10.3f s  %10.3f s  %12.3f %8zu  (%ld / %ld dopri5 steps, %.0f simulated s)\n",
               "whole run (median)", median(wm), median(wn), median(wm) / median(wn), wm.size(), steps_m, steps_n,
               sim_s);
+  dim3_cost(pop, repeats, evals);
   return 0;
 }
