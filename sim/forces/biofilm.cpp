@@ -17,23 +17,26 @@ void Biofilm::compute(const Population& pop, const Positions& r, const Neighbour
   }
   const double top = 0.5 * rule_.W + rule_.d_e, reach = rule_.W + rule_.d_e, reach2 = reach * reach;
   for (int p = 0; p < n; ++p) in[static_cast<size_t>(p)] = r(p, 2) < top;  // roots
-  // Direct contacts with a non-root end (a contact between two roots leads nowhere new).
+  // Direct contacts with a non-root end (a contact between two roots leads nowhere new): searched
+  // from the segments with a non-root particle only, each with all its candidates (a pair of two
+  // such segments is found from both sides; the duplicates go below), so a scene lying on the
+  // substratum costs one pass over the particles.
   for (int s = 0; s < pop.cells() * spc; ++s) {
     const int cs = s / spc, i = s % spc, ps = cs * N + i;
-    grid.for_each_candidate_once<3>(s, [&](int q) {
+    if (in[static_cast<size_t>(ps)] && in[static_cast<size_t>(ps) + 1]) continue;
+    grid.for_each_candidate<3>(s, [&](int q) {
       const int cq = q / spc, j = q % spc;
       if (q == s || (cq == cs && std::abs(i - j) < rule_.gap)) return;
-      const int pq = cq * N + j;
-      if (in[static_cast<size_t>(ps)] && in[static_cast<size_t>(ps) + 1] && in[static_cast<size_t>(pq)] &&
-          in[static_cast<size_t>(pq) + 1])
-        return;
-      const Eigen::Vector3d a1 = at<3>(r, ps), b1 = at<3>(r, ps + 1);
-      const Eigen::Vector3d shift = periodic_shift<3>(a1, at<3>(r, pq), rule_.box);
-      const ClosestPointsD<3> cp = closest_points<3>(a1, b1, at<3>(r, pq) + shift, at<3>(r, pq + 1) + shift);
+      // The pair in its canonical order (lower segment id first, as SegmentContact): the closest
+      // points of parallel segments depend on the order, so both visits must agree.
+      const int p1 = s < q ? ps : cq * N + j, p2 = s < q ? cq * N + j : ps;
+      const Eigen::Vector3d a1 = at<3>(r, p1), b1 = at<3>(r, p1 + 1);
+      const Eigen::Vector3d shift = periodic_shift<3>(a1, at<3>(r, p2), rule_.box);
+      const ClosestPointsD<3> cp = closest_points<3>(a1, b1, at<3>(r, p2) + shift, at<3>(r, p2 + 1) + shift);
       if (cp.dist2 >= reach2) return;
       // P = 0: particle i only; P = 1: i + 1 only; between: both.
-      const int a_lo = cp.s == 1 ? ps + 1 : ps, a_hi = cp.s == 0 ? ps : ps + 1;
-      const int b_lo = cp.t == 1 ? pq + 1 : pq, b_hi = cp.t == 0 ? pq : pq + 1;
+      const int a_lo = cp.s == 1 ? p1 + 1 : p1, a_hi = cp.s == 0 ? p1 : p1 + 1;
+      const int b_lo = cp.t == 1 ? p2 + 1 : p2, b_hi = cp.t == 0 ? p2 : p2 + 1;
       for (int a = a_lo; a <= a_hi; ++a)
         for (int b = b_lo; b <= b_hi; ++b)
           if (!(in[static_cast<size_t>(a)] && in[static_cast<size_t>(b)])) edges_.emplace_back(std::min(a, b), std::max(a, b));

@@ -9,7 +9,8 @@
 // two other particles). Computed as a breadth-first search over directed contacts (a state is
 // the contact A2 -> A1, entered from A3): the set reached is unique, so the result does not
 // depend on the search order (deterministic for any thread count). Pairs come from the broad
-// phase (never all pairs); pairs of four roots are skipped before their closest points.
+// phase (never all pairs), searched only from segments with a non-root particle (a pair of four
+// roots adds nothing), each pair solved in its canonical order (lower segment id first).
 #include <cstdint>
 #include <utility>
 #include <vector>
