@@ -241,8 +241,10 @@ TEST_CASE("Movie 6.x scenarios run: 40 cells for 1 s each, in 3D, with every Cha
       CHECK(p.r.col(2).minCoeff() >= 0.5 * s.model.cell.W);
       CHECK(init::min_separation(p, s.model.domain.side) >= s.model.cell.W * (1 - 1e-9));  // (i, i+2 of a cell: l0 = W)
     } else {
-      CHECK(p.r.col(2).minCoeff() == 0.5 * s.model.cell.W);
-      CHECK(p.r.col(2).maxCoeff() == 0.5 * s.model.cell.W);
+      CHECK(s.init.roughness == doctest::Approx(0.01e-6));  // D68: a flat start would stay 2D
+      CHECK(p.r.col(2).minCoeff() >= 0.5 * s.model.cell.W);
+      CHECK(p.r.col(2).maxCoeff() < 0.5 * s.model.cell.W + s.init.roughness);
+      CHECK(p.r.col(2).maxCoeff() > 0.5 * s.model.cell.W);
     }
     Simulation sim(s.model, p, s.seed, 1);
     const auto terms = sim.force_terms();

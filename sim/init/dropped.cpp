@@ -12,7 +12,7 @@
 
 namespace myxo::init {
 
-Population on_substratum(const Population& flat, double W) {
+Population on_substratum(const Population& flat, double W, double roughness, Rng* rng) {
   if (flat.dim() == 3) return flat;
   Population p = flat;
   p.r.resize(flat.r.rows(), 3);
@@ -20,6 +20,7 @@ Population on_substratum(const Population& flat, double W) {
     p.r(i, 0) = flat.r(i, 0);
     p.r(i, 1) = flat.r(i, 1);
     p.r(i, 2) = 0.5 * W;  // touching the plane z = 0 (thesis 6.2: the reaction acts below W/2)
+    if (roughness > 0 && rng) p.r(i, 2) += rng->uniform(0, roughness);
   }
   return p;
 }

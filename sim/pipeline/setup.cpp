@@ -90,7 +90,10 @@ static Population initial_population_of(const Scenario& s, const ModelParams& m)
 Population initial_population(const Scenario& s, const ModelParams& m) {
   try {
     Population p = initial_population_of(s, m);
-    if (scene_dim(m) == 3) return init::on_substratum(p, m.cell.W);  // 2D starts lie on the substratum (6.2)
+    if (scene_dim(m) == 3) {  // 2D starts lie on the substratum (6.2); their own stream for the roughness
+      Rng rough(s.seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull);
+      return init::on_substratum(p, m.cell.W, s.init.roughness, &rough);
+    }
     if (p.dim() == 3)
       throw ScenarioError(s.init.file + ": the frame is 3D; set model.dim = 3 (docs/MODEL.md D68)");
     return p;

@@ -34,8 +34,9 @@ inline constexpr double kSpiralArmSpacing = 1.1;  // turns 1.1 W apart: a 0.05 u
 inline constexpr double kSpiralPoleGap = 0.1e-6;  // m: inside the guiding gap d_g = 0.25 um
 Population spiral(const CellParams& cell, int cells, double box, bool periodic = true);
 // The 3D model (thesis 6.2, docs/MODEL.md D68). A 2D configuration laid on the substratum: z = W/2
-// for every particle (a 3D population is returned unchanged).
-Population on_substratum(const Population& flat, double W);
+// for every particle, plus uniform [0, roughness) from rng when roughness > 0 (a flat start has
+// no force out of the plane: the 3D run would be the 2D one). A 3D population is returned as is.
+Population on_substratum(const Population& flat, double W, double roughness = 0, Rng* rng = nullptr);
 // `cells` straight cells "dropped": random positions in the periodic box of side `box`, random 3D
 // orientations (uniform on the sphere), every particle between z = W/2 and z = height, no two
 // segments closer than W; engine directions random. Throws if they do not fit.

@@ -41,6 +41,7 @@ struct InitParams {
   std::string file;               // H5md / Csv: path, relative to the scenario file
   int frame = -1;                 // H5md: frame index (-1: last)
   double height = 0;              // Dropped: top of the slab the cells are placed in, m (0: automatic)
+  double roughness = 0;           // model.dim = 3: 2D starts lie at W/2 + uniform [0, roughness), m
 };
 
 struct OutputParams {
