@@ -95,7 +95,7 @@ Population initial_population(const Scenario& s, const ModelParams& m) {
       return init::on_substratum(p, m.cell.W, s.init.roughness, &rough);
     }
     if (p.dim() == 3)
-      throw ScenarioError(s.init.file + ": the frame is 3D; set model.dim = 3 (docs/MODEL.md D68)");
+      throw ScenarioError(s.init.file + ": the frame is 3D; set model.dim = 3 (docs/MODEL.md D65)");
     return p;
   } catch (const ScenarioError& e) {  // name the scenario and the key too: "<scenario>: init.file: <file>: ..."
     throw ScenarioError((s.source.empty() ? std::string("<scenario>") : s.source) + ": init.file: " + e.what());
