@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "myxo/biofilm.hpp"
+#include "myxo/h5md.hpp"
 #include "myxo/init.hpp"
 #include "myxo/laws/substratum.hpp"
 #include "myxo/laws/surface_tension.hpp"
@@ -326,4 +327,34 @@ TEST_CASE("two rigid cells colliding on the substratum: the same orientational s
       CHECK(std::abs(c3 - c2) <= 0.05);
     }
   }
+}
+
+TEST_CASE("an H5MD 3D frame starts a model.dim = 3 run as it is and is refused with model.dim = 2 (D65)") {
+  const test::Scratch dir("myxo_test_chapter6_");
+  const std::string path = dir("frame3d.h5");
+  ModelParams m = open_3d();
+  m.domain.periodic = true;
+  m.domain.side = 20 * um;
+  Rng rng(5);
+  Population p = init::dropped(m.cell, 6, m.domain.side, 8 * um, rng);
+  Simulation sim(m, p, 1, 1);
+  const Frame f = sim.frame(true, true);
+  TrajectoryMeta meta;
+  meta.cells = f.cells();
+  meta.N = f.N;
+  meta.dims = 3;
+  meta.periodic = true;
+  meta.box[0] = meta.box[1] = meta.box[2] = m.domain.side;
+  meta.width = f.width;
+  {
+    TrajectoryWriter w(path, meta);
+    w.write(f, 1);
+  }
+  const std::string toml = "[domain]\nside = 20\n[init]\nkind = \"h5md\"\ncells = 6\nfile = \"" + path + "\"\n";
+  const Scenario s2 = parse_scenario(toml, "x.toml");
+  CHECK(test::contains(test::error_of([&] { initial_population(s2, s2.model); }), "the frame is 3D; set model.dim = 3"));
+  const Scenario s3 = parse_scenario("[model]\ndim = 3\n" + toml, "x.toml");
+  const Population q = initial_population(s3, s3.model);
+  CHECK(q.dim() == 3);
+  CHECK(q.r == sim.population().r);
 }
