@@ -167,7 +167,8 @@ bool build_trajectory(const std::string& path, const uint8_t* data, size_t size)
     const std::string kind = in.ConsumeIntegralInRange<int>(0, 8) == 0 ? in.ConsumeRandomLengthString(9)
                              : periodic                                ? "periodic" : "none";
     std::vector<std::string> bound(static_cast<size_t>(in.ConsumeIntegralInRange<int>(0, 8) ? 3 : in.ConsumeIntegralInRange<int>(1, 4)), kind);
-    if (format != 1 && dims == 2 && bound.size() == 3) bound[2] = "none";
+    // Format 2: z is "none" (D59); a 3D file may also carry the pre-D59 z = x, y.
+    if (format != 1 && bound.size() == 3 && (dims == 2 || in.ConsumeBool())) bound[2] = "none";
     b.strings(box, "boundary", bound, true, true);
     H5Gclose(box);
   }
