@@ -35,6 +35,14 @@ chmod 711 "$S"
 started=()
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+wait_job() {  # JOB SECONDS: until the job has left the queue; exits the test after SECONDS
+  local deadline=$((SECONDS + $2))
+  while [ -n "$(squeue -h -j "$1" 2>/dev/null)" ]; do
+    [ $SECONDS -lt $deadline ] || { fail "job $1 not done after $2 s:"; squeue -j "$1" -o "%i %T %r"; exit 1; }
+    sleep 1
+  done
+  echo "ok: job $1 left the queue"
+}
 stop_daemons() {  # by the PIDs in their pid files, then a check that nothing of ours is left
   local rc=$? f pid i
   if [ -s "$S/slurmctld.pid" ]; then  # no task may outlive the test (slurmstepd survives slurmd)
@@ -137,12 +145,7 @@ echo "ok: submitted job $job"
 scontrol show job "$job" > "$dir/job.txt" 2>&1
 grep -q "TimeLimit=00:10:00" "$dir/job.txt" && grep -q "MinMemoryNode=320M" "$dir/job.txt" &&
   grep -q "CPUs/Task=1" "$dir/job.txt" || fail "the job's requests are not the script's (scontrol: $(head -c 600 "$dir/job.txt"))"
-deadline=$((SECONDS + 90))
-while [ -n "$(squeue -h -j "$job" 2>/dev/null)" ]; do
-  [ $SECONDS -lt $deadline ] || { fail "job $job not done after 90 s:"; squeue -j "$job" -o "%i %T %r"; exit 1; }
-  sleep 1
-done
-echo "ok: job $job left the queue"
+wait_job "$job" 90
 for i in 0 1 2 3 4 5; do
   grep -q "^task $i: .*: complete" "$dir/array/slurm/task-$i.log" 2>/dev/null ||
     fail "task $i: no 'complete' in its log: $(tail -n 3 "$dir/array/slurm/task-$i.log" 2>&1)"
@@ -187,12 +190,7 @@ echo "$out"
 pjob=$(sed -n 's/^submitted job \([0-9][0-9]*\) (2 tasks).*/\1/p' <<<"$out")
 [ -n "$pjob" ] || { fail "myxo produce --slurm --submit printed no job id of 2 tasks"; exit 1; }
 "$myxo" "${prod[@]}" --out "$dir/produce-local" --calibrate 0 >/dev/null 2>&1 || fail "local produce"
-deadline=$((SECONDS + 60))
-while [ -n "$(squeue -h -j "$pjob" 2>/dev/null)" ]; do
-  [ $SECONDS -lt $deadline ] || { fail "job $pjob not done after 60 s"; squeue -j "$pjob" -o "%i %T %r"; exit 1; }
-  sleep 1
-done
-echo "ok: job $pjob left the queue"
+wait_job "$pjob" 60
 "$py" - "$dir/produce-array" "$dir/produce-local" <<'EOF' || fail "produce: tables or trajectories differ"
 import csv, hashlib, os, sys
 import h5py

@@ -339,17 +339,7 @@ TEST_CASE("an H5MD 3D frame starts a model.dim = 3 run as it is and is refused w
   Population p = init::dropped(m.cell, 6, m.domain.side, 8 * um, rng);
   Simulation sim(m, p, 1, 1);
   const Frame f = sim.frame(true, true);
-  TrajectoryMeta meta;
-  meta.cells = f.cells();
-  meta.N = f.N;
-  meta.dims = 3;
-  meta.periodic = true;
-  meta.box[0] = meta.box[1] = meta.box[2] = m.domain.side;
-  meta.width = f.width;
-  {
-    TrajectoryWriter w(path, meta);
-    w.write(f, 1);
-  }
+  test::write_trajectory(path, f, m.domain.side);
   const std::string toml = "[domain]\nside = 20\n[init]\nkind = \"h5md\"\ncells = 6\nfile = \"" + path + "\"\n";
   const Scenario s2 = parse_scenario(toml, "x.toml");
   CHECK(test::contains(test::error_of([&] { initial_population(s2, s2.model); }), "the frame is 3D; set model.dim = 3"));

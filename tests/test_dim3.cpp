@@ -200,17 +200,7 @@ TEST_CASE("a 3D population runs 1 s with dopri5 and rosenbrock, and its frames r
     CHECK(sim.stats().explicit_steps < sim.stats().accepted);  // rosenbrock: implicit steps, 3N unknowns per block
     const Frame f = sim.frame(true, true);
     REQUIRE(f.dims == 3);
-    TrajectoryMeta meta;
-    meta.cells = f.cells();
-    meta.N = f.N;
-    meta.dims = 3;
-    meta.periodic = true;
-    meta.box[0] = meta.box[1] = meta.box[2] = m.domain.side;
-    meta.width = f.width;
-    {
-      TrajectoryWriter w(path, meta);
-      w.write(f, 1);
-    }
+    test::write_trajectory(path, f, m.domain.side);
     const TrajectoryReader reader(path);
     CHECK(reader.dimension() == 3);
     const Frame g = reader.read(0);

@@ -15,27 +15,16 @@
 #include "myxo/scenario.hpp"
 #include "myxo/sweep.hpp"
 
+#include "support/test_support.hpp"
+
 using namespace myxo;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& tag) {
-    dir = fs::temp_directory_path() / ("myxo_test_sweep_" + tag + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    if (std::getenv("MYXO_TEST_KEEP")) return;  // for debugging: keep the outputs
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
+// test::Scratch named after this file and a tag.
+struct Scratch : test::Scratch {
+  explicit Scratch(const std::string& tag) : test::Scratch("myxo_test_sweep_" + tag + "_") {}
 };
 
 std::string error_of(const std::string& path) {

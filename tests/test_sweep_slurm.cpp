@@ -20,22 +20,16 @@
 #include "myxo/sweep.hpp"
 #include "myxo/sweep_slurm.hpp"
 
+#include "support/test_support.hpp"
+
 using namespace myxo;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& tag) {
-    dir = fs::temp_directory_path() / ("myxo_test_slurm_" + tag + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    if (!std::getenv("MYXO_TEST_KEEP")) fs::remove_all(dir, ec);
-  }
+// test::Scratch named after this file and a tag.
+struct Scratch : test::Scratch {
+  explicit Scratch(const std::string& tag) : test::Scratch("myxo_test_slurm_" + tag + "_") {}
 };
 
 std::string text_of(const fs::path& p) {

@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <system_error>
 
 #include "myxo/frame.hpp"
+#include "myxo/h5md.hpp"
 #include "myxo/params.hpp"
 #include "myxo/population.hpp"
 
@@ -66,11 +69,29 @@ struct Scratch {
     std::filesystem::create_directories(dir);
   }
   ~Scratch() {
+    if (std::getenv("MYXO_TEST_KEEP")) return;  // for debugging: keep the outputs
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }
   std::string operator()(const std::string& name) const { return (dir / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream((dir / name).string()) << text;
+    return (dir / name).string();
+  }
 };
+
+// Writes one frame of a periodic square box of this side as an H5MD trajectory (frame step 1).
+inline void write_trajectory(const std::string& path, const Frame& f, double side) {
+  TrajectoryMeta meta;
+  meta.cells = f.cells();
+  meta.N = f.N;
+  meta.dims = f.dims;
+  meta.periodic = true;
+  meta.box[0] = meta.box[1] = meta.box[2] = side;
+  meta.width = f.width;
+  TrajectoryWriter w(path, meta);
+  w.write(f, 1);
+}
 
 // Two straight cells on the x axis heading +x (k^e = +1: particle 0 leads): the leader's tail
 // (its particle N-1) lies `gap` beyond W ahead of the follower's head (particle 0). Guiding tests.
