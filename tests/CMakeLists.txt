@@ -62,4 +62,4 @@ set_tests_properties(gallery PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SO
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:myxo>
   ${CMAKE_CURRENT_BINARY_DIR}/slurm_scratch ${MYXO_PYTHON3})
 set_tests_properties(slurm PROPERTIES ENVIRONMENT "MYXO_SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
-  SKIP_RETURN_CODE 77 TIMEOUT 180)
+  SKIP_RETURN_CODE 77 TIMEOUT 400)  # above the script's own waits (<= 180 s + the local runs), so its EXIT trap stops the daemons

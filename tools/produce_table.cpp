@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -109,9 +110,9 @@ struct TableLock {
   explicit TableLock(const std::string& out_dir) {
     fs::create_directories(out_dir);
     fd = ::open((fs::path(out_dir) / ".produce-table.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd >= 0)
-      while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
-      }
+    if (fd < 0) throw std::runtime_error((fs::path(out_dir) / ".produce-table.lock").string() + ": cannot open the table lock: " + std::strerror(errno));
+    while (::flock(fd, LOCK_EX) != 0)
+      if (errno != EINTR) throw std::runtime_error(out_dir + "/.produce-table.lock: cannot lock: " + std::strerror(errno));
   }
   ~TableLock() {
     if (fd >= 0) ::close(fd);  // releases the lock

@@ -64,9 +64,12 @@ void check_slurm_time(const std::string& t) {
 
 void write_sbatch(const std::string& path, const std::string& job_name, const std::string& comment, size_t tasks,
                   const SlurmResources& r, const std::string& log_dir, const std::string& body, const SlurmOptions& o) {
+  if ((log_dir + job_name).find('"') != std::string::npos)
+    throw std::invalid_argument("--slurm: '" + log_dir + "' or the job name '" + job_name +
+                                "' holds a double quote, which #SBATCH lines cannot carry");
   std::ostringstream s;
   s << "#!/bin/bash\n"
-    << comment << "#SBATCH --job-name=" << job_name << "\n"
+    << comment << "#SBATCH --job-name=\"" << job_name << "\"\n"
     << "#SBATCH --array=0-" << (tasks - 1) << "\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=" << r.cpus << "\n"
@@ -75,7 +78,7 @@ void write_sbatch(const std::string& path, const std::string& job_name, const st
   if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
   s << "#SBATCH --requeue\n"
     << "#SBATCH --open-mode=append\n"
-    << "#SBATCH --output=" << log_dir << "/task-%a.log\n"
+    << "#SBATCH --output=\"" << log_dir << "/task-%a.log\"\n"  // quoted: sbatch reads a path with spaces
     << "set -eu\n"
     << "export OMP_NUM_THREADS=" << r.cpus << "\n";
   if (!o.scenarios.empty()) s << "export MYXO_SCENARIOS=" << sh(absolute(o.scenarios)) << "\n";

@@ -39,16 +39,21 @@ Population dropped(const CellParams& cell, int cells, double box, double height,
   Population pop;
   pop.resize(cells, N, 3);
   // Random sequential addition through 3D bins of segment midpoints (x, y periodic; z not).
+  // Bins at least h = l0 + W wide (the +-1 bin search then sees every overlap), coarsened so that
+  // there are at most ~4 per segment (a tall slab or a wide sparse box would otherwise allocate
+  // gigabytes of empty bins); coarser bins change only the work, never which cells are placed.
   const double h = l0 + cell.W;
-  int nb = static_cast<int>(std::floor(box / h));
+  const double max_bins = std::min(16777216.0, std::max(64.0, 4.0 * cells * spc));
+  const int nz = static_cast<int>(std::min(std::ceil(height / h), std::max(1.0, std::floor(max_bins / 9)))) + 1;
+  const double hz = std::max(h, height / (nz - 1));
+  int nb = static_cast<int>(std::min(std::floor(box / h), std::floor(std::sqrt(max_bins / nz))));
   if (nb < 3) nb = 1;
   const double hb = box / nb;
-  const int nz = static_cast<int>(std::ceil(height / h)) + 1;
   std::vector<std::vector<int>> bins(static_cast<size_t>(nb) * nb * nz);
   auto bin = [&](const Eigen::Vector3d& m, int& bx, int& by, int& bz) {
     bx = static_cast<int>(std::floor((m.x() - std::floor(m.x() / box) * box) / hb)) % nb;
     by = static_cast<int>(std::floor((m.y() - std::floor(m.y() / box) * box) / hb)) % nb;
-    bz = std::clamp(static_cast<int>(std::floor(m.z() / h)), 0, nz - 1);
+    bz = std::clamp(static_cast<int>(std::floor(m.z() / hz)), 0, nz - 1);
   };
   for (int c = 0; c < cells; ++c) {
     bool placed = false;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "myxo/laws/substratum.hpp"
+#include "myxo/laws/surface_tension.hpp"
 #include "myxo/units.hpp"
 
 namespace myxo::check {
@@ -101,6 +102,13 @@ void cross_keys(const Scenario& s, const std::string& o) {
     fail(o, "init.file", "missing (init.kind = \"h5md\" or \"csv\" needs a file)", schema::allowed("init.file"));
   if (in.kind == InitKind::Dropped && scene_dim(s.model) != 3)
     fail(o, "init.kind", "\"dropped\" needs model.dim = 3", schema::allowed("init.kind"));
+  // A 2D start laid on the substratum must touch it (D68): the lift stays below d_e.
+  const double d_e = law_value(s.model, surface_key::separation, surface_key::separation_default);
+  if (scene_dim(s.model) == 3 && in.roughness > 0 && !(in.roughness < d_e))
+    fail(o, "init.roughness",
+         format_number(to_um(in.roughness)) + " um is out of range (surface_tension.separation d_e is " +
+             format_number(to_um(d_e)) + " um)",
+         "0 <= init.roughness < surface_tension.separation");
   if (in.kind == InitKind::Dropped && !s.model.domain.periodic)
     fail(o, "init.kind", "\"dropped\" needs domain.kind = \"periodic\"", schema::allowed("init.kind"));
   const OutputParams& out = s.output;

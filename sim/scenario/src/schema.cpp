@@ -153,7 +153,7 @@ std::vector<SKey> core_keys() {
                           "aligned kinds: each cell heads +x or -x at random (false: all +x)"));
   k.push_back(text_key("init.file", "path (relative to the scenario file), required for h5md, csv",
                        "h5md / csv: the file to start from", [](S& s) -> std::string& { return s.init.file; }));
-  k.push_back(optional_real("init.height", unit::um, Range::positive(), [](S& s) -> double& { return s.init.height; }, 0.0,
+  k.push_back(optional_real("init.height", unit::um, Range{0, 1e4, true, false}, [](S& s) -> double& { return s.init.height; }, 0.0,
                             "dropped: top of the slab the cells start in (default: 0.01 cells/um^3 over the box, docs/MODEL.md D68)"));
   k.back().thesis = "6.2";
   k.push_back(real_key<S>("init.roughness", unit::um, Range{0, 0.05, false, true},
