@@ -18,6 +18,7 @@ packages=(
   python3-mdanalysis python3-h5py  # CTest `mdanalysis`; test_reader builds malformed trajectories with h5py
   clang libclang-rt-14-dev libomp-14-dev  # scripts/test.sh's fuzz stage: libFuzzer, ASan/UBSan runtimes, OpenMP for clang
   chromium python3-pil     # CTest `gallery`: the page opened in headless Chromium; Pillow reads its screenshot
+  procps                   # pgrep and free in CTest `slurm` (came only through other packages)
   slurm-wlm munge          # CTest `slurm`: a real single-node Slurm for `myxo sweep --slurm` (daemons started by the test)
 )
 missing=()
