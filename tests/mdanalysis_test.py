@@ -11,6 +11,7 @@ holds them as float32, so they are compared with the stored float64 values round
 Then a 3D run (movie-6.1's model, 5 cells): its z column in MDAnalysis, the layout VMD's H5MD
 plugin reads, and `myxo analyze` on it.
 """
+import json
 import os
 import shutil
 import subprocess
@@ -114,7 +115,6 @@ for i, ts in enumerate(u3.trajectory):
     check(np.array_equal(ts.positions, pos3[i].astype(np.float32)), f"3D frame {i}: positions (x, y, z) as stored")
 # myxo analyze on the 3D run: measures on the substrate plane (x, y), docs/MODEL.md D27.
 subprocess.run([myxo, "analyze", path3, "--out", os.path.join(out3, "analysis"), "--no-plots"], check=True)
-import json
 with open(os.path.join(out3, "analysis", "analysis.json")) as fh:
     a = json.load(fh)
 # The same measure from the stored x, y alone (thesis 2.2, pole to pole: the sum of the cell's

@@ -156,10 +156,10 @@ std::vector<SKey> core_keys() {
   k.push_back(optional_real("init.height", unit::um, Range{0, 1e4, true, false}, [](S& s) -> double& { return s.init.height; }, 0.0,
                             "dropped: top of the slab the cells start in (default: 0.01 cells/um^3 over the box, docs/MODEL.md D68)"));
   k.back().thesis = "6.2";
-  k.push_back(real_key<S>("init.roughness", unit::um, Range{0, 0.05, false, true},
+  k.push_back(real_key<S>("init.roughness", unit::um, Range::at_least(0),
                           [](S& s) -> double& { return s.init.roughness; }, "",
                           "model.dim = 3: a 2D start's particles lie at W/2 + uniform [0, roughness) (docs/MODEL.md D68)",
-                          "below d_e = 0.05 um: every particle still touches the substratum"));
+                          "below surface_tension.separation d_e (0.05 um): every particle still touches the substratum"));
   k.push_back(int_key<S>("init.frame", Range::at_least(-1), [](S& s) -> int& { return s.init.frame; }, "",
                          "h5md: frame index", "-1: last frame"));
   k.back().range.hi = std::numeric_limits<int>::max();
