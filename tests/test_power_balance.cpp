@@ -257,6 +257,9 @@ TEST_CASE("flailing rear-engine cell (k^a = 5e-18): R small at a tight atol, lar
       R[k++] = std::abs(r.relative());
     }
     CHECK(R[1] < 1e-3);
-    CHECK(R[0] > 0.1);
+    // The loose run's residual is large, and 100x the tight one's: the diagnostic sees the error
+    // (rosenbrock at 2.5e-9: 0.0966 with the predictive step controller).
+    CHECK(R[0] > 0.05);
+    CHECK(R[0] > 100 * R[1]);
   }
 }

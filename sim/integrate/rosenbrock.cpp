@@ -56,7 +56,7 @@ const Tableau& tableau() {
 }  // namespace
 
 Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age)
-    : ctl_("Rosenbrock", atol, max_step, min_step, 3),
+    : ctl_("Rosenbrock", atol, max_step, min_step, 3, /*predictive=*/true),
       jac_max_age_(std::max(1, jacobian_max_age)),
       explicit_(atol, max_step, initial_step, min_step) {
   h_ = std::min(initial_step, max_step);
@@ -213,9 +213,10 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
       y.swap(ynew_);
       return h;
     }
-    // A large error with an old Jacobian may be the Jacobian's fault (the mobility
-    // turns with the cell): recompute it. Ordinary accuracy rejections keep it.
-    if (jac_age_ > 0 && (!ctl_.finite() || ctl_.error() > 10.0)) jac_age_ = -1;
+    // A non-finite estimate with an old Jacobian may be the Jacobian's fault: recompute it.
+    // Finite rejections keep it, however large: on Movie 2.6 recomputing at err > 10 atol
+    // doubled the rhs evaluations for the same accepted steps (docs/NUMERICS.md).
+    if (jac_age_ > 0 && !ctl_.finite()) jac_age_ = -1;
     h = ctl_.reject(h, stats_);
   }
 }

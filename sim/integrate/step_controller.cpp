@@ -29,8 +29,14 @@ int failed_row_of(const Positions* err_p, const Positions* y_new_p) {
 }
 }  // namespace
 
-StepController::StepController(std::string method, double atol, double max_step, double min_step, int order)
-    : method_(std::move(method)), atol_(atol), max_step_(max_step), min_step_(min_step), exponent_(-1.0 / order) {}
+StepController::StepController(std::string method, double atol, double max_step, double min_step, int order,
+                               bool predictive)
+    : method_(std::move(method)),
+      atol_(atol),
+      max_step_(max_step),
+      min_step_(min_step),
+      exponent_(-1.0 / order),
+      predictive_(predictive) {}
 
 double StepController::first_attempt(double proposal, double h_max) {
   rejected_ = false;
@@ -63,6 +69,14 @@ double StepController::accept(double h, StepStats& stats) {
   // Safety factor 0.9, growth at most 5x, none right after a rejection.
   double fac = err_ > 0 ? 0.9 * std::pow(err_, exponent_) : 5.0;
   fac = std::min(rejected_ ? 1.0 : 5.0, std::max(0.2, fac));
+  if (predictive_) {
+    // Gustafsson's predictive controller (Hairer & Wanner II, IV.8, Eq. 8.21, as in RADAU5): the
+    // error's growth since the last accepted step predicts the next one; the smaller factor wins.
+    const double e = std::max(1e-2, err_);
+    if (h_acc_ > 0) fac = std::min(fac, std::min(5.0, std::max(0.2, 0.9 * (h / h_acc_) * std::pow(e * e / err_acc_, exponent_))));
+    h_acc_ = h;
+    err_acc_ = e;
+  }
   return std::min(max_step_, h * fac);
 }
 

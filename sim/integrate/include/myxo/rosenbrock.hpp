@@ -39,8 +39,8 @@ class Rosenbrock final : public Integrator {
  public:
   // jacobian_max_age: accepted steps a Jacobian may be reused for (>= 1; 10 measured
   // best in wall time on 500-cell populations, see docs/NUMERICS.md). A step rejected
-  // with err > 10 atol (or non-finite) on a Jacobian that is not fresh recomputes it
-  // before the retry; ordinary accuracy rejections keep it.
+  // with a non-finite estimate on a Jacobian that is not fresh recomputes it before the
+  // retry; finite rejections keep it.
   Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = 10);
   std::string name() const override { return "rosenbrock"; }
   double step(OdeSystem& sys, double& t, Positions& y, double h_max) override;

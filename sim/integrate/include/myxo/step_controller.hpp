@@ -25,8 +25,11 @@ class StepController {
  public:
   // method: named in the failure message ("Dormand-Prince"). order: the local error estimate of
   // a step h is ~ h^order (5 for Dormand-Prince's 4th-order embedded solution, 3 for
-  // ROS34PW2's 2nd-order one), i.e. the error exponent is 1/order.
-  StepController(std::string method, double atol, double max_step, double min_step, int order);
+  // ROS34PW2's 2nd-order one), i.e. the error exponent is 1/order. predictive: after an accepted
+  // step, also Gustafsson's prediction from the last accepted step's error, and the smaller wins
+  // (Rosenbrock: it ends the accept/reject alternation at a steady error; docs/NUMERICS.md).
+  StepController(std::string method, double atol, double max_step, double min_step, int order,
+                 bool predictive = false);
 
   double atol() const { return atol_; }
   double max_step() const { return max_step_; }
@@ -56,6 +59,8 @@ class StepController {
   std::string method_;
   double atol_, max_step_, min_step_;
   double exponent_;  // -1/order
+  bool predictive_;
+  double h_acc_ = 0, err_acc_ = 1;  // the last accepted step and its error (predictive)
   double max_accepted_err_ = 0;
   // The attempt being judged, in the current step.
   double err_ = 0;
