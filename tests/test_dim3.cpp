@@ -43,7 +43,9 @@ double bend_energy(const AngularSpring& as, const Population& pop, const Positio
 }
 }  // namespace
 
-TEST_CASE("a 3D cell on a plane (z = 0.25 um) has the 2D cell's x, y trajectory (1e-12 relative)") {
+// Rounding only: rosenbrock's 30 x 30 (3D) and 20 x 20 (2D) Jacobian blocks differ in their last
+// bits and its step sizes follow them (2.2e-12 relative after 20 s with the within-cell Jacobian).
+TEST_CASE("a 3D cell on a plane (z = 0.25 um) has the 2D cell's x, y trajectory (1e-11 relative)") {
   for (const char* integ : {"dopri5", "rosenbrock"}) {
     const std::string name = integ;
     CAPTURE(name);
@@ -56,8 +58,8 @@ TEST_CASE("a 3D cell on a plane (z = 0.25 um) has the 2D cell's x, y trajectory 
     REQUIRE(r3.cols() == 3);
     const double scale = r2.cwiseAbs().maxCoeff();
     for (Eigen::Index p = 0; p < r2.rows(); ++p) {
-      CHECK(std::abs(r3(p, 0) - r2(p, 0)) <= 1e-12 * scale);
-      CHECK(std::abs(r3(p, 1) - r2(p, 1)) <= 1e-12 * scale);
+      CHECK(std::abs(r3(p, 0) - r2(p, 0)) <= 1e-11 * scale);
+      CHECK(std::abs(r3(p, 1) - r2(p, 1)) <= 1e-11 * scale);
       CHECK(r3(p, 2) == 0.25 * um);
     }
     CHECK((r2.row(0) - p2.r.row(0)).norm() > 1 * um);  // it did glide (v_b = 4 um/min)

@@ -76,6 +76,32 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
   }
 }
 
+bool Model::cell_velocity(const Population& pop, const Positions& r, Positions& v) {
+  if (biofilm_term_) return false;
+  const auto n = r.rows(), d = r.cols();
+  if (F_.rows() != n || F_.cols() != d) {
+    F_.resize(n, d);
+    axes_.t.resize(n, d);
+    axes_.n.resize(n, d);
+    axes_.b.resize(d == 3 ? n : 0, d);
+  }
+  last_valid_ = false;
+  if (v.rows() != n || v.cols() != d) v.resize(n, d);
+  const int cells = pop.cells(), N = pop.N;
+  const int blocks = (cells + kBlock - 1) / kBlock;
+  const ForceContext ctx{pop, r, axes_, nullptr, nullptr};
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    compute_body_axes(pop, r, first, last, axes_, p_.rules);
+    F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
+    for (const auto& t : terms_)
+      if (!t->needs_grid()) t->add(ctx, first, last, F_);
+    drag_.velocity(axes_, F_, first * N, last * N, v, &pop.restricted);
+  }
+  return true;
+}
+
 bool Model::last_forces(const Population& pop, const Positions& r, Positions& F) const {
   if (!last_valid_ || last_r_.rows() != r.rows() || last_r_.cols() != r.cols() || last_ke_ != pop.ke) return false;
   if (std::memcmp(last_r_.data(), r.data(), sizeof(double) * static_cast<size_t>(r.size())) != 0) return false;

@@ -55,10 +55,12 @@ const Tableau& tableau() {
 }
 }  // namespace
 
-Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age)
+Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age,
+                       bool block_jacobian)
     : ctl_("Rosenbrock", atol, max_step, min_step, 3, /*predictive=*/true),
       jac_max_age_(std::max(1, jacobian_max_age)),
-      explicit_(atol, max_step, initial_step, min_step) {
+      explicit_(atol, max_step, initial_step, min_step),
+      block_jacobian_(block_jacobian) {
   h_ = std::min(initial_step, max_step);
 }
 
@@ -116,15 +118,24 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
   // i, i+2 exactly W apart), else the smaller one if they agree in sign, else 0 (minmod): across
   // a jump within an increment (a rule switching, a zero-length spring) one of them is ~ jump /
   // increment and the other the smooth side's derivative (docs/NUMERICS.md).
+  // Within-block terms only (block_jacobian_): exact for them, since perturbing coordinate k of
+  // every block at once then couples nothing across blocks. The whole rhs instead leaks the
+  // contacts between blocks into the blocks: two cells touching at particles of the same index
+  // are perturbed together, and the pair's stiffness cancels or turns positive (docs/NUMERICS.md).
+  const bool local = block_jacobian_ && sys.block_rhs(y, fcell_);
   for (int k = 0; k < nb_; ++k) {
     for (int side = 0; side < 2; ++side) {
       ytmp_ = y;
       double* yp = ytmp_.data();
       for (int c = 0; c < blocks_; ++c) yp[c * nb_ + k] += (side ? -1 : 1) * delta[static_cast<size_t>(c * nb_ + k)];
-      sys.rhs(t, ytmp_, side ? fback_ : ftmp_);
-      ++stats_.rhs_evaluations;
+      if (local) {
+        sys.block_rhs(ytmp_, side ? fback_ : ftmp_);
+      } else {
+        sys.rhs(t, ytmp_, side ? fback_ : ftmp_);
+        ++stats_.rhs_evaluations;
+      }
     }
-    const double *f1 = ftmp_.data(), *f0 = f0_.data(), *fm = fback_.data();
+    const double *f1 = ftmp_.data(), *f0 = local ? fcell_.data() : f0_.data(), *fm = fback_.data();
     for (int c = 0; c < blocks_; ++c) {
       const double inv = 1.0 / delta[static_cast<size_t>(c * nb_ + k)];
       for (int i = 0; i < nb_; ++i) {

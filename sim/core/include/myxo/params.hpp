@@ -41,6 +41,9 @@ struct SolverParams {
   double max_step = 0.0;     // s; 0 means the thesis's W/(4 v_b)
   double initial_step = 1e-3;  // s
   double min_step = 1e-12;     // s; a step below this is a numerical failure
+  // rosenbrock's Jacobian: "cells" differentiates the terms within cells only (contacts and
+  // guiding explicit), "full" the whole right-hand side (docs/NUMERICS.md).
+  std::string jacobian = "cells";
 };
 
 // Which chapter's rules: tangent definition and contact rules.

@@ -37,6 +37,11 @@ class Model {
 
   // dr/dt at positions r (one row per particle), for the topology and engine directions of pop.
   void velocity(const Population& pop, const Positions& r, Positions& v);
+  // dr/dt from the terms that act within cells only (every term that does not read the broad
+  // phase: springs, engines, the bending limiter, the substratum): what the stiff integrator's
+  // per-cell Jacobian is taken of, where perturbing one coordinate of every cell at once is
+  // exact. False (v untouched) in scenes whose within-cell terms need a shared pass (3D biofilm).
+  bool cell_velocity(const Population& pop, const Positions& r, Positions& v);
   // Total force per particle at r (excluding drag).
   void forces(const Population& pop, const Positions& r, Positions& F);
 

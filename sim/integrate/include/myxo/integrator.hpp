@@ -19,6 +19,10 @@ class OdeSystem {
   // block diagonal with blocks of block_rows() rows (x and y of each row).
   // 0: no structure known.
   virtual int block_rows() const { return 0; }
+  // The part of dydt that couples rows within a block only (no coupling between blocks), for a
+  // block-diagonal Jacobian: perturbing one coordinate of every block at once then leaks nothing
+  // from one block into another. False (dydt untouched) when the system has no such split.
+  virtual bool block_rhs(const Positions& /*y*/, Positions& /*dydt*/) { return false; }
   // True where y lies on or next to a point at which rhs is not differentiable because the
   // geometry is degenerate (the myxo model: a spring shorter than l0/10, a bend within 0.01 rad
   // of pi): there a Jacobian describes one side of a jump, and the stiff integrator steps

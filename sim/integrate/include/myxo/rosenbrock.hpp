@@ -41,7 +41,10 @@ class Rosenbrock final : public Integrator {
   // best in wall time on 500-cell populations, see docs/NUMERICS.md). A step rejected
   // with a non-finite estimate on a Jacobian that is not fresh recomputes it before the
   // retry; finite rejections keep it.
-  Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = 10);
+  // block_jacobian: differentiate OdeSystem::block_rhs (the within-block part) where the system
+  // has one, else (or when false) the whole rhs.
+  Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = 10,
+             bool block_jacobian = false);
   std::string name() const override { return "rosenbrock"; }
   double step(OdeSystem& sys, double& t, Positions& y, double h_max) override;
   // The Jacobian is kept (a W-method needs only an approximation): events change
@@ -78,6 +81,8 @@ class Rosenbrock final : public Integrator {
   Eigen::MatrixXd J_;  // nb x (nb * blocks): block c in columns [c*nb, (c+1)*nb)
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> lu_;
   Positions f0_, ytmp_, ftmp_, fback_, ynew_, err_;
+  Positions fcell_;  // the within-block rhs at y (block_rhs), when the system has one
+  bool block_jacobian_ = false;
   Positions u_[4];
 };
 

@@ -85,6 +85,7 @@ class Simulation final : private OdeSystem {
  private:
   void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
   int block_rows() const override { return pop_.N; }
+  bool block_rhs(const Positions& y, Positions& dydt) override { return model_.cell_velocity(pop_, y, dydt); }
   bool degenerate(const Positions& y) const override { return model_.degenerate_geometry(pop_, y); }
   // Largest particle displacement of the step; throws on a non-finite state.
   double check_step(const Positions& before, double h);
