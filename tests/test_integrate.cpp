@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "myxo/dopri5.hpp"
@@ -393,4 +394,61 @@ TEST_CASE("dopri5 reports stiffness on a single cell at k^a = 1e-14, not on a no
   integrate(calm, decay, z, 5.0);
   CHECK_FALSE(calm.stiff_detected());
   CHECK(calm.advice().empty());
+}
+
+TEST_CASE("Model::cell_velocity is the velocity of the terms within cells: contacts left out, all else bit for bit") {
+  ModelParams m;  // Table 2.1: springs, distributed engine, contacts, bending limiter
+  m.domain.periodic = true;
+  m.domain.side = 20e-6;
+  Population pop = init::straight(m.cell, 0.1, 0.2);
+  Population two = pop;
+  two.r.conservativeResize(2 * pop.N, 2);
+  for (int i = 0; i < pop.N; ++i) two.r.row(pop.N + i) = pop.r.row(i) + Eigen::RowVector2d(0.3 * m.cell.L, 0.6 * m.cell.W);
+  two.ke = {pop.ke[0], pop.ke[0]};
+  two.restricted.assign(static_cast<size_t>(2 * pop.N), 0);
+  REQUIRE(init::min_separation(two, m.domain.side) < m.cell.W);  // they overlap: contacts act
+  Model with(m);
+  Positions v_all, v_cells;
+  with.velocity(two, two.r, v_all);
+  REQUIRE(with.cell_velocity(two, two.r, v_cells));
+  ModelParams mc = m;
+  mc.contacts = false;
+  Model without(mc);
+  Positions v_nocontact;
+  without.velocity(two, two.r, v_nocontact);
+  CHECK((v_cells.array() == v_nocontact.array()).all());
+  CHECK((v_all - v_cells).cwiseAbs().maxCoeff() > 1e-3 * v_cells.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("rosenbrock: the within-cell Jacobian needs fewer evaluations than the whole-rhs one, same accuracy") {
+  ModelParams m;  // Table 2.1, rigid; 40 cells in 20 um, no reversals: only contacts couple cells
+  m.domain.periodic = true;
+  m.domain.side = 20e-6;
+  m.reversal.enabled = false;
+  Rng rng(7);
+  const Population start = init::random(m.cell, 40, m.domain.side, false, rng);
+  ModelParams mref = m;
+  mref.solver.atol = 2.5e-13;
+  Simulation ref(mref, start, 1, 1);
+  ref.advance_to(20.0);
+  long evals[2];
+  for (const char* jac : {"cells", "full"}) {
+    ModelParams mr = m;
+    mr.solver.integrator = "rosenbrock";
+    mr.solver.jacobian = jac;
+    Simulation s(mr, start, 1, 1);
+    s.advance_to(20.0);
+    double err = 0;
+    for (Eigen::Index p = 0; p < start.r.rows(); ++p) {
+      Eigen::Vector2d d = s.population().r.row(p) - ref.population().r.row(p);
+      for (int k = 0; k < 2; ++k) d[k] -= m.domain.side * std::round(d[k] / m.domain.side);
+      err = std::max(err, d.norm());
+    }
+    const bool cells = std::string(jac) == "cells";
+    evals[cells ? 0 : 1] = s.stats().rhs_evaluations;
+    MESSAGE(std::string(jac) << ": " << s.stats().accepted << " steps (" << s.stats().rejected << " rejected), "
+                << s.stats().rhs_evaluations << " rhs, error at 20 s " << err / m.solver.atol << " atol");
+    CHECK(err <= 5 * m.solver.atol);  // 1.08 (cells) and 0.90 (full) atol when written
+  }
+  CHECK(2 * evals[0] < evals[1]);
 }
