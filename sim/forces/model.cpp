@@ -28,14 +28,17 @@ std::vector<std::string> Model::term_names() const {
   return names;
 }
 
-void Model::prepare(const Population& pop, const Positions& r) {
+void Model::size_buffers(const Positions& r) {
   const auto n = r.rows(), d = r.cols();
-  if (F_.rows() != n || F_.cols() != d) {
-    F_.resize(n, d);
-    axes_.t.resize(n, d);
-    axes_.n.resize(n, d);
-    axes_.b.resize(d == 3 ? n : 0, d);
-  }
+  if (F_.rows() == n && F_.cols() == d) return;
+  F_.resize(n, d);
+  axes_.t.resize(n, d);
+  axes_.n.resize(n, d);
+  axes_.b.resize(d == 3 ? n : 0, d);
+}
+
+void Model::prepare(const Population& pop, const Positions& r) {
+  size_buffers(r);
   if (grid_needed_) grid_.build(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0);
   const ForceContext ctx = context(pop, r);
   for (const auto& t : terms_) t->prepare(ctx);
@@ -78,13 +81,8 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
 
 bool Model::cell_velocity(const Population& pop, const Positions& r, Positions& v) {
   if (biofilm_term_) return false;
+  size_buffers(r);
   const auto n = r.rows(), d = r.cols();
-  if (F_.rows() != n || F_.cols() != d) {
-    F_.resize(n, d);
-    axes_.t.resize(n, d);
-    axes_.n.resize(n, d);
-    axes_.b.resize(d == 3 ? n : 0, d);
-  }
   last_valid_ = false;
   if (v.rows() != n || v.cols() != d) v.resize(n, d);
   const int cells = pop.cells(), N = pop.N;

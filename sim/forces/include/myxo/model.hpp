@@ -87,6 +87,7 @@ class Model {
   int evaluations() const { return evaluations_; }
 
  private:
+  void size_buffers(const Positions& r);  // F_ and axes_ shaped as r
   void prepare(const Population& pop, const Positions& r);
   void accumulate(const Population& pop, const Positions& r, int first, int last);
   ForceContext context(const Population& pop, const Positions& r) const {
