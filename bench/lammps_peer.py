@@ -23,8 +23,11 @@ scenario's density), this script turns it into a LAMMPS data file and deck:
     forward Euler (after a first half step); dt = 4.8 ms, the largest step stable for these
     springs (issue 12).
 LAMMPS has no anisotropic drag, no segment-segment contacts, no reversals and no adaptive step:
-it is a cost peer, not a physics reference. myxo runs the scenario as shipped (dopri5 unless
---myxo-set changes it), its cost taken from its own summary.json (wall_s, rhs_evaluations).
+it is a cost peer, not a physics reference. The force-evaluation runs use dopri5, whose every
+evaluation is a whole right-hand side (rosenbrock's Jacobian evaluates only the terms within
+cells and is not counted as rhs evaluations), so wall_s / rhs_evaluations is the cost of one.
+The throughput runs use the scenario as shipped (Movie 2.6: rosenbrock at 2.5e-9 since
+2026-12-20), or what --myxo-set changes; costs are from myxo's own summary.json.
 
 Usage: bench/lammps_peer.py --myxo build/cli/myxo [--cells 500 5000] [--minutes 1]
 Needs Debian's `lammps` (lmp, mpirun) and python3-h5py.
@@ -191,7 +194,8 @@ def main():
         for _ in range(args.repeat):
             steps = max(10, int(round(args.force_seconds / args.dt)))
             lf.append(lammps(d, p, steps, args.dt, 1, args.lmp, args.axis_every)["ns_per_bead_step"])
-            s = myxo_run(args, os.path.join(d, "force"), cells, args.force_seconds / 60, 1)
+            s = myxo_run(args, os.path.join(d, "force"), cells, args.force_seconds / 60, 1,
+                         ["solver.integrator=dopri5", "solver.atol=2.5e-10"])
             mf.append(s["timing"]["wall_s"] / (s["counts"]["rhs_evaluations"] * p["particles"]) * 1e9)
             steps = max(10, int(round(args.minutes * 60 / args.dt)))
             l2.append(lammps(d, p, steps, args.dt, 2, args.lmp, args.axis_every)["sim_per_wall"])
