@@ -65,7 +65,8 @@ nlohmann::json params_json(const ModelParams& m) {
                        {"drag_ratio", m.restriction.drag_ratio}, {"F_c", m.restriction.F_c},
                        {"alpha_c", m.restriction.alpha_c}}},
       {"solver", {{"integrator", m.solver.integrator}, {"atol", m.solver.atol}, {"max_step", m.max_step()},
-                  {"initial_step", m.solver.initial_step}, {"min_step", m.solver.min_step}}},
+                  {"initial_step", m.solver.initial_step}, {"min_step", m.solver.min_step},
+                  {"jacobian", m.solver.jacobian}}},
       {"force_laws", laws},
   };
 }
