@@ -13,6 +13,7 @@
 #include "myxo/init.hpp"
 #include "myxo/model.hpp"
 #include "myxo/rosenbrock.hpp"
+#include "myxo/segment.hpp"
 #include "myxo/simulation.hpp"
 #include "myxo/step_controller.hpp"
 #include "support/test_support.hpp"
@@ -431,8 +432,10 @@ TEST_CASE("rosenbrock: the within-cell Jacobian needs fewer evaluations than the
   mref.solver.atol = 2.5e-13;
   Simulation ref(mref, start, 1, 1);
   ref.advance_to(20.0);
+  const std::string jacobians[2] = {"cells", "full"};
   long evals[2];
-  for (const char* jac : {"cells", "full"}) {
+  for (int j = 0; j < 2; ++j) {
+    const std::string& jac = jacobians[j];
     ModelParams mr = m;
     mr.solver.integrator = "rosenbrock";
     mr.solver.jacobian = jac;
@@ -440,13 +443,11 @@ TEST_CASE("rosenbrock: the within-cell Jacobian needs fewer evaluations than the
     s.advance_to(20.0);
     double err = 0;
     for (Eigen::Index p = 0; p < start.r.rows(); ++p) {
-      Eigen::Vector2d d = s.population().r.row(p) - ref.population().r.row(p);
-      for (int k = 0; k < 2; ++k) d[k] -= m.domain.side * std::round(d[k] / m.domain.side);
-      err = std::max(err, d.norm());
+      const Eigen::Vector2d a = ref.population().r.row(p), b = s.population().r.row(p);
+      err = std::max(err, (a - b - periodic_shift(a, b, m.domain.side)).norm());
     }
-    const bool cells = std::string(jac) == "cells";
-    evals[cells ? 0 : 1] = s.stats().rhs_evaluations;
-    MESSAGE(std::string(jac) << ": " << s.stats().accepted << " steps (" << s.stats().rejected << " rejected), "
+    evals[j] = s.stats().rhs_evaluations;
+    MESSAGE(jac << ": " << s.stats().accepted << " steps (" << s.stats().rejected << " rejected), "
                 << s.stats().rhs_evaluations << " rhs, error at 20 s " << err / m.solver.atol << " atol");
     CHECK(err <= 5 * m.solver.atol);  // 1.08 (cells) and 0.90 (full) atol when written
   }

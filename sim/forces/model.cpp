@@ -46,12 +46,13 @@ void Model::prepare(const Population& pop, const Positions& r) {
   ++evaluations_;
 }
 
-void Model::accumulate(const Population& pop, const Positions& r, int first, int last) {
+void Model::accumulate(const Population& pop, const Positions& r, int first, int last, bool within_cells) {
   const int N = pop.N;
   compute_body_axes(pop, r, first, last, axes_, p_.rules);
   F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
-  const ForceContext ctx = context(pop, r);
-  for (const auto& t : terms_) t->add(ctx, first, last, F_);
+  const ForceContext ctx = within_cells ? ForceContext{pop, r, axes_, nullptr, nullptr} : context(pop, r);
+  for (const auto& t : terms_)
+    if (!within_cells || !t->needs_grid()) t->add(ctx, first, last, F_);
 }
 
 namespace {
@@ -61,17 +62,21 @@ constexpr int kBlock = 32;  // cells per work item
 constexpr int kMinParallelBlocks = 8;
 }
 
-void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
-  prepare(pop, r);
+void Model::drift(const Population& pop, const Positions& r, Positions& v, bool within_cells) {
   if (v.rows() != r.rows() || v.cols() != r.cols()) v.resize(r.rows(), r.cols());
   const int cells = pop.cells(), N = pop.N;
   const int blocks = (cells + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) {
     const int first = b * kBlock, last = std::min(cells, first + kBlock);
-    accumulate(pop, r, first, last);
+    accumulate(pop, r, first, last, within_cells);
     drag_.velocity(axes_, F_, first * N, last * N, v, &pop.restricted);
   }
+}
+
+void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
+  prepare(pop, r);
+  drift(pop, r, v, false);
   if (remember_) {
     last_r_ = r;
     last_ke_ = pop.ke;
@@ -82,21 +87,8 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
 bool Model::cell_velocity(const Population& pop, const Positions& r, Positions& v) {
   if (biofilm_term_) return false;
   size_buffers(r);
-  const auto n = r.rows(), d = r.cols();
-  last_valid_ = false;
-  if (v.rows() != n || v.cols() != d) v.resize(n, d);
-  const int cells = pop.cells(), N = pop.N;
-  const int blocks = (cells + kBlock - 1) / kBlock;
-  const ForceContext ctx{pop, r, axes_, nullptr, nullptr};
-#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
-  for (int b = 0; b < blocks; ++b) {
-    const int first = b * kBlock, last = std::min(cells, first + kBlock);
-    compute_body_axes(pop, r, first, last, axes_, p_.rules);
-    F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
-    for (const auto& t : terms_)
-      if (!t->needs_grid()) t->add(ctx, first, last, F_);
-    drag_.velocity(axes_, F_, first * N, last * N, v, &pop.restricted);
-  }
+  last_valid_ = false;  // F_ and axes_ are about to be overwritten
+  drift(pop, r, v, true);
   return true;
 }
 

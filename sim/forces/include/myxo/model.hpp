@@ -89,7 +89,11 @@ class Model {
  private:
   void size_buffers(const Positions& r);  // F_ and axes_ shaped as r
   void prepare(const Population& pop, const Positions& r);
-  void accumulate(const Population& pop, const Positions& r, int first, int last);
+  // F_ and axes_ of cells [first, last) at r; within_cells: only the terms that do not read the
+  // broad phase (cell_velocity).
+  void accumulate(const Population& pop, const Positions& r, int first, int last, bool within_cells = false);
+  // v = the drag's mobility times F_ for every cell, block by block (over threads).
+  void drift(const Population& pop, const Positions& r, Positions& v, bool within_cells);
   ForceContext context(const Population& pop, const Positions& r) const {
     return {pop, r, axes_, grid_needed_ ? &grid_ : nullptr, biofilm_term_ ? biofilm_term_->biofilm() : nullptr};
   }

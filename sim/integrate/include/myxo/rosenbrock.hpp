@@ -43,7 +43,8 @@ class Rosenbrock final : public Integrator {
   // retry; finite rejections keep it.
   // block_jacobian: differentiate OdeSystem::block_rhs (the within-block part) where the system
   // has one, else (or when false) the whole rhs.
-  Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = 10,
+  static constexpr int kJacobianMaxAge = 10;
+  Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = kJacobianMaxAge,
              bool block_jacobian = false);
   std::string name() const override { return "rosenbrock"; }
   double step(OdeSystem& sys, double& t, Positions& y, double h_max) override;
