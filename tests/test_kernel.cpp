@@ -10,6 +10,7 @@
 #include "myxo/init.hpp"
 #include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
+#include "myxo/neighbour_list.hpp"
 #include "myxo/rng.hpp"
 #include "myxo/segment.hpp"
 
@@ -108,6 +109,55 @@ TEST_CASE("contact forces with a stretched segment: the grid equals all pairs, b
         CHECK(sum.norm() <= 1e-12 * grid.cwiseAbs().sum());
       }
     }
+  }
+}
+
+// The contact forces through a Verlet list kept from an earlier update.
+Positions contacts_listed(const Population& pop, const NeighbourList& list, const SegmentContact& sc) {
+  Positions F = Positions::Zero(pop.r.rows(), 2);
+  BodyAxes ax;
+  sc.add(ForceContext{pop, pop.r, ax, &list.grid(), nullptr, &list}, 0, pop.cells(), F);
+  return F;
+}
+
+TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the same contacts bit for bit; rebuilt beyond") {
+  for (double box : {std::sqrt(150 / 5e10), 0.0}) {
+    CAPTURE(box);
+    Population pop = crowd(0, box);
+    const double skin = NeighbourList::kDefaultSkin;
+    NeighbourList list;
+    CHECK(list.update(pop, pop.r, kCell.W, box, true));
+    CHECK_FALSE(list.update(pop, pop.r, kCell.W, box, true));
+    // Every particle moved by just under skin/2 in a random direction: pairs 2 x 0.49 skin closer.
+    Rng rng(5);
+    for (int p = 0; p < pop.particles(); ++p) {
+      const double a = rng.uniform(0, 2 * M_PI);
+      pop.r(p, 0) += 0.49 * skin * std::cos(a);
+      pop.r(p, 1) += 0.49 * skin * std::sin(a);
+    }
+    if (box > 0) pop.r.middleRows(0, pop.N).col(0).array() += box;  // a whole cell wrapped: no move
+    CHECK_FALSE(list.update(pop, pop.r, kCell.W, box, true));
+    CHECK(list.builds() == 1);
+    for (bool ch3 : {false, true}) {
+      const SegmentContact sc(kCell.k_c, kCell.W, box, ch3);
+      const Positions kept = contacts_listed(pop, list, sc), fresh = contacts(pop, box, kCell.W, sc);
+      CHECK(fresh.cwiseAbs().maxCoeff() > 1e-12);
+      CHECK((kept - fresh).cwiseAbs().maxCoeff() == 0);
+      if (!ch3) {  // and a brute force over all pairs, written apart
+        const Positions ref = brute_force(pop, box);
+        CHECK((kept - ref).cwiseAbs().maxCoeff() <= 1e-9 * ref.cwiseAbs().maxCoeff());
+      }
+    }
+    // The kept list has more candidates than the fresh grid's once-pairs, never fewer.
+    NeighbourList tight(0.0);
+    tight.update(pop, pop.r, kCell.W, box, true);
+    CHECK(list.pairs() > tight.pairs());
+    // One particle at least 1.1 - 0.49 = 0.61 skin from where it was built: rebuilt.
+    Population far = pop;
+    far.r(17, 1) += 1.1 * skin;
+    CHECK(list.update(far, far.r, kCell.W, box, true));
+    CHECK_FALSE(list.update(far, far.r, kCell.W, box, true));
+    CHECK(list.update(far, far.r, 2 * kCell.W, box, true));  // another reach: rebuilt
   }
 }
 

@@ -16,6 +16,7 @@ Model::Model(const ModelParams& params)
     if (term->needs_grid()) {
       grid_needed_ = true;
       grid_reach_ = std::max(grid_reach_, term->reach());
+      pairs_needed_ |= term->uses_pairs();
     }
     if (!biofilm_term_ && term->biofilm()) biofilm_term_ = term.get();
     terms_.push_back(std::move(term));
@@ -39,7 +40,7 @@ void Model::size_buffers(const Positions& r) {
 
 void Model::prepare(const Population& pop, const Positions& r) {
   size_buffers(r);
-  if (grid_needed_) grid_.build(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0);
+  if (grid_needed_) list_.update(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0, pairs_needed_);
   const ForceContext ctx = context(pop, r);
   for (const auto& t : terms_) t->prepare(ctx);
   last_valid_ = false;  // F_ and axes_ are about to be overwritten

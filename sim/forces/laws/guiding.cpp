@@ -2,7 +2,9 @@
 // suppression: one head/tail segment pair search, the force of a pair, and which heads are engaged.
 #include "myxo/laws/guiding.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "myxo/segment.hpp"
 
@@ -24,19 +26,27 @@ enum class Role { Head, Tail };
 // The one head/tail pair search. Role::Head: fn(pair) for every tail segment (of any cell, c's own
 // included, not the head segment itself) among the grid's candidates of c's head segment;
 // Role::Tail: for every head segment near c's tail segment. Each pair is solved as (head, tail)
-// whichever side asks, so both cells see the same numbers. fn tests d itself.
+// whichever side asks, so both cells see the same numbers. fn tests d itself. The partners come
+// in ascending segment id, whatever the broad phase's order (a Verlet list kept from an earlier
+// state lists them differently), so the forces' sums do not depend on it (D73).
 template <int D, class Fn>
 void for_each_partner(const Population& pop, const Positions& r, const NeighbourGrid& grid, double box, int c,
                       Role role, Fn&& fn) {
   const int N = pop.N, spc = N - 1;
   const bool head = role == Role::Head;
   const int mine = head ? head_segment(pop, c) : tail_segment(pop, c);
+  thread_local std::vector<int> found;
+  found.clear();
   grid.for_each_candidate<D>(c * spc + mine, [&](int q) {
     const int cq = q / spc, j = q % spc;
     if (j != (head ? tail_segment(pop, cq) : head_segment(pop, cq)) || (cq == c && j == mine)) return;
-    const int own = c * N + mine, other = cq * N + j;
-    fn(head ? solve<D>(r, own, other, box) : solve<D>(r, other, own, box));
+    found.push_back(q);
   });
+  std::sort(found.begin(), found.end());
+  for (const int q : found) {
+    const int own = c * N + mine, other = (q / spc) * N + q % spc;
+    fn(head ? solve<D>(r, own, other, box) : solve<D>(r, other, own, box));
+  }
 }
 
 }  // namespace

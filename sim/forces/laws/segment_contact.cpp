@@ -4,6 +4,7 @@
 
 #include "myxo/laws/segment_contact.hpp"
 #include "myxo/neighbour_grid.hpp"
+#include "myxo/neighbour_list.hpp"
 #include "myxo/segment.hpp"
 
 namespace myxo {
@@ -116,17 +117,27 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
     for (int c = b * kBlock; c < std::min(cells, (b + 1) * kBlock); ++c) {
       for (int i = 0; i < spc; ++i) {
         const int s = c * spc + i;
+        const int own_row = c * N + i;
         const size_t begin = out.size();
-        ctx.grid->template for_each_candidate_once<D>(s, [&](int y) {
-          const int cy = y / spc, iy = y % spc;
+        // Candidate y (first particle row py) of s: solved if it is a contact.
+        const auto solve = [&](int y, int py) {
+          const int cy = py - y, iy = y - cy * spc;  // (row = segment + cell: p = c N + i, s = c (N - 1) + i)
           if (y == s || (cy == c && std::abs(i - iy) < gap_)) return;  // neighbours along one cell
           // The pair in its canonical order: the lower segment id is segment 1.
-          const int lo = std::min(s, y), hi = std::max(s, y);
-          const int ps = (lo / spc) * N + lo % spc, pq = (hi / spc) * N + hi % spc;
-          const int i1 = lo % spc, j = hi % spc;
+          const bool s_lo = s < y;
+          const int lo = s_lo ? s : y, hi = s_lo ? y : s;
+          const int ps = s_lo ? own_row : py, pq = s_lo ? py : own_row;
+          const int i1 = s_lo ? i : iy, j = s_lo ? iy : i;
           const V a1 = at<D>(ctx.r, ps), b1 = at<D>(ctx.r, ps + 1);
           const V shift = periodic_shift<D>(a1, at<D>(ctx.r, pq), box_);
           const V a2 = at<D>(ctx.r, pq) + shift, b2 = at<D>(ctx.r, pq + 1) + shift;
+          // Bounding boxes grown by W (with the grid's margin): a pair closer than W always
+          // overlaps, so this only skips the candidates a Verlet list's skin adds.
+          const double reach = W_ * NeighbourGrid::kMargin;
+          for (int k = 0; k < D; ++k)
+            if (std::max(a1[k], b1[k]) + reach < std::min(a2[k], b2[k]) ||
+                std::max(a2[k], b2[k]) + reach < std::min(a1[k], b1[k]))
+              return;
           const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
           if (cp.dist2 >= W2) return;
           if (chapter3_ && !chapter3_keeps<D>(ctx, ps, i1, pq, j, shift, cp.s, cp.t)) return;
@@ -158,7 +169,12 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
           Contact ct{lo, hi, ws, wq, {0, 0, 0}};
           for (int k = 0; k < D; ++k) ct.f[k] = f[k];
           out.push_back(ct);
-        });
+        };
+        if (ctx.list && ctx.list->has_pairs()) {
+          for (const NeighbourList::Partner* p = ctx.list->begin(s); p != ctx.list->end(s); ++p) solve(p->q, p->row);
+        } else {
+          ctx.grid->template for_each_candidate_once<D>(s, [&](int y) { solve(y, (y / spc) * N + y % spc); });
+        }
         L.own_begin[static_cast<size_t>(s)] = static_cast<int>(begin);
         L.own_end[static_cast<size_t>(s)] = static_cast<int>(out.size());
         for (size_t k = begin; k < out.size(); ++k) {

@@ -24,16 +24,22 @@
 namespace myxo {
 
 class NeighbourGrid;
+class NeighbourList;
 
 // What a force term may read while it adds forces.
 struct ForceContext {
   const Population& pop;     // topology, engine directions
   const Positions& r;        // positions being evaluated (an integrator stage)
   const BodyAxes& axes;      // tangents and normals at r
-  const NeighbourGrid* grid; // broad phase, built at r (nullptr if no term needs it)
+  // Broad phase valid at r (nullptr if no term needs it): every pair of segments within the
+  // scene's largest reach is among its candidates, with perhaps more (a Verlet list's skin).
+  const NeighbourGrid* grid;
   // Per particle, 1 if it is in the biofilm at r (thesis 6.2; SurfaceTension's, 3D scenes only):
   // the engines leave the others out. nullptr: every particle is (2D scenes).
   const std::vector<uint8_t>* biofilm = nullptr;
+  // The Verlet list grid belongs to, with its candidate pairs if a term asked for them
+  // (uses_pairs); nullptr: use grid alone.
+  const NeighbourList* list = nullptr;
 };
 
 // One constructed force term of a scene. Terms are evaluated cell by cell: a term writes only
@@ -68,6 +74,8 @@ class ForceTerm {
   // reach of the scene's terms).
   virtual bool needs_grid() const { return false; }
   virtual double reach() const { return 0; }
+  // Whether it reads ctx.list's candidate pairs (the Model then keeps them with the grid).
+  virtual bool uses_pairs() const { return false; }
   // The biofilm membership this term computes in prepare() (ForceContext::biofilm), or nullptr.
   virtual const std::vector<uint8_t>* biofilm() const { return nullptr; }
 };

@@ -26,7 +26,7 @@
 #include "myxo/anisotropic_drag.hpp"
 #include "myxo/energy.hpp"
 #include "myxo/force_law.hpp"
-#include "myxo/neighbour_grid.hpp"
+#include "myxo/neighbour_list.hpp"
 #include "myxo/params.hpp"
 
 namespace myxo {
@@ -95,7 +95,8 @@ class Model {
   // v = the drag's mobility times F_ for every cell, block by block (over threads).
   void drift(const Population& pop, const Positions& r, Positions& v, bool within_cells);
   ForceContext context(const Population& pop, const Positions& r) const {
-    return {pop, r, axes_, grid_needed_ ? &grid_ : nullptr, biofilm_term_ ? biofilm_term_->biofilm() : nullptr};
+    return {pop, r, axes_, grid_needed_ ? &list_.grid() : nullptr, biofilm_term_ ? biofilm_term_->biofilm() : nullptr,
+            grid_needed_ ? &list_ : nullptr};
   }
 
   ModelParams p_;
@@ -104,7 +105,8 @@ class Model {
   const ForceTerm* biofilm_term_ = nullptr;  // the term that computes the biofilm (3D scenes)
   bool grid_needed_ = false;  // some term reads the broad phase
   double grid_reach_ = 0;     // the largest reach of the terms that read it (m)
-  NeighbourGrid grid_;
+  bool pairs_needed_ = false; // some term reads the list's candidate pairs
+  NeighbourList list_;        // the broad phase, kept across evaluations (D73)
   BodyAxes axes_;
   Positions F_;
   Positions Fe_, Fc_, v_;  // power(): split forces and velocity
