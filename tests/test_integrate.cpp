@@ -9,8 +9,12 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/LU>
+
+#include "myxo/block_lu.hpp"
 #include "myxo/dopri5.hpp"
 #include "myxo/init.hpp"
+#include "myxo/rng.hpp"
 #include "myxo/model.hpp"
 #include "myxo/rosenbrock.hpp"
 #include "myxo/segment.hpp"
@@ -81,6 +85,41 @@ ModelParams single_cell(double k_a, const char* integrator, double atol) {
 }
 
 }  // namespace
+
+TEST_CASE("BlockLU solves (d I - J_c) x = b per block as Eigen's PartialPivLU does, at fixed and other sizes") {
+  Rng rng(9);
+  for (int nb : {4, 6, 20, 30, 8}) {  // 8: the run-time-size path
+    CAPTURE(nb);
+    const int blocks = 70;  // over 64: the threaded path
+    Eigen::MatrixXd J(nb, nb * blocks);
+    for (Eigen::Index k = 0; k < J.size(); ++k) J.data()[k] = rng.uniform(-1, 1);
+    const double d = 0.5;  // not diagonally dominant: pivoting matters
+    J(0, 0) = d;           // M(0, 0) = 0 in block 0: solvable only with a row swap
+    Eigen::VectorXd b(nb * blocks);
+    for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = rng.uniform(-1, 1);
+    BlockLU lu;
+    lu.factorize(J.data(), nb, blocks, d);
+    Eigen::VectorXd x = b;
+    lu.solve_in_place(x.data());
+    double worst = 0;
+    for (int c = 0; c < blocks; ++c) {
+      Eigen::MatrixXd M = -J.middleCols(static_cast<Eigen::Index>(c) * nb, nb);
+      M.diagonal().array() += d;
+      const Eigen::VectorXd xc = x.segment(static_cast<Eigen::Index>(c) * nb, nb);
+      const Eigen::VectorXd ref = M.partialPivLu().solve(b.segment(static_cast<Eigen::Index>(c) * nb, nb));
+      worst = std::max(worst, (xc - ref).norm() / ref.norm());
+      CHECK((M * xc - b.segment(static_cast<Eigen::Index>(c) * nb, nb)).norm() <= 1e-10 * (M.norm() * xc.norm()));
+    }
+    CHECK(worst <= 1e-9);
+  }
+  // A singular block gives non-finite values (which the integrator rejects), not a crash.
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(4, 4);
+  BlockLU lu;
+  lu.factorize(J.data(), 4, 1, 1.0);  // d I - J = 0
+  Eigen::Vector4d x(1, 2, 3, 4);
+  lu.solve_in_place(x.data());
+  CHECK_FALSE(x.allFinite());
+}
 
 TEST_CASE("linear stiff ODE: rosenbrock error within tolerance-proportional bounds, far fewer steps than dopri5") {
   LinearStiff sys(4);

@@ -9,6 +9,7 @@
 
 #include <omp.h>
 
+#include <Eigen/LU>  // the tableau's Gamma^-1
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -98,7 +99,6 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
   nb_ = (br > 0 && rows % br == 0) ? static_cast<int>(y.cols()) * br : n;  // a block: br rows x D columns
   blocks_ = n / nb_;
   if (J_.rows() != nb_ || J_.cols() != n) J_.resize(nb_, n);
-  if (static_cast<int>(lu_.size()) != blocks_) lu_.assign(blocks_, Eigen::PartialPivLU<Eigen::MatrixXd>(nb_));
   // Increment per block: sqrt(eps) times the block's coordinate scale (the
   // perturbation is then resolved to ~1e-8 relative to the distances in the block).
   const double sq = std::sqrt(std::numeric_limits<double>::epsilon());
@@ -152,33 +152,9 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
 }
 
 void Rosenbrock::factorize(double h) {
-  const double d = 1.0 / (h * g);
-#pragma omp parallel if (blocks_ > 64)
-  {
-    Eigen::MatrixXd M(nb_, nb_);
-#pragma omp for schedule(static)
-    for (int c = 0; c < blocks_; ++c) {
-      M = -J_.middleCols(static_cast<Eigen::Index>(c) * nb_, nb_);
-      M.diagonal().array() += d;
-      lu_[static_cast<size_t>(c)].compute(M);
-    }
-  }
+  lu_.factorize(J_.data(), nb_, blocks_, 1.0 / (h * g));
   h_factored_ = h;
   ++factorizations_;
-}
-
-void Rosenbrock::solve_in_place(Positions& r) {
-  double* data = r.data();
-#pragma omp parallel if (blocks_ > 64)
-  {
-    Eigen::VectorXd b(nb_);
-#pragma omp for schedule(static)
-    for (int c = 0; c < blocks_; ++c) {
-      Eigen::Map<Eigen::VectorXd> x(data + static_cast<Eigen::Index>(c) * nb_, nb_);
-      b = x;
-      x = lu_[static_cast<size_t>(c)].solve(b);
-    }
-  }
 }
 
 double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
@@ -209,7 +185,7 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
         ++stats_.rhs_evaluations;
         for (int j = 0; j < i; ++j) u += (T.c[i][j] * inv_h) * u_[j];
       }
-      solve_in_place(u);
+      lu_.solve_in_place(u.data());
     }
     ynew_ = y;
     err_.setZero();

@@ -10,7 +10,7 @@
 // block is perturbed at once, so all blocks cost 2n extra rhs evaluations
 // (counted in stats().rhs_evaluations). Coupling between blocks (contacts)
 // leaks into the blocks slightly; the W-method tolerates it. Stage systems
-// (I/(h gamma) - J_c) u = r are solved cell by cell with a dense LU.
+// (I/(h gamma) - J_c) u = r are solved cell by cell with a dense LU (BlockLU).
 //
 // Error control as Dopri5, by the same StepController (step_controller.hpp) with the
 // exponent 1/3 of the order-2 embedded solution: max norm over coordinates of
@@ -25,10 +25,10 @@
 // Jacobian of one side of the jump kept a collapsed cell collapsed and stretched a
 // hairpin's spring by 27% (docs/NUMERICS.md). Those steps count in stats().
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <algorithm>
 #include <vector>
 
+#include "myxo/block_lu.hpp"
 #include "myxo/dopri5.hpp"
 #include "myxo/integrator.hpp"
 #include "myxo/step_controller.hpp"
@@ -66,7 +66,6 @@ class Rosenbrock final : public Integrator {
  private:
   void compute_jacobian(OdeSystem& sys, double t, const Positions& y);
   void factorize(double h);
-  void solve_in_place(Positions& r);  // r <- (I/(h gamma) - J)^{-1} r, block by block
   double explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max);
 
   StepController ctl_;  // order 3: the embedded solution is of order 2
@@ -80,7 +79,7 @@ class Rosenbrock final : public Integrator {
   int nb_ = 0;       // block size (coordinates)
   int blocks_ = 0;
   Eigen::MatrixXd J_;  // nb x (nb * blocks): block c in columns [c*nb, (c+1)*nb)
-  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> lu_;
+  BlockLU lu_;         // (I/(h gamma) - J_c) per block, at h_factored_
   Positions f0_, ytmp_, ftmp_, fback_, ynew_, err_;
   Positions fcell_;  // the within-block rhs at y (block_rhs), when the system has one
   bool block_jacobian_ = false;

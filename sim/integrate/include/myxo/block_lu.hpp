@@ -1,0 +1,27 @@
+#pragma once
+// Dense LU with partial pivoting of many small square blocks (Rosenbrock's one block per cell):
+// factors and pivots in one contiguous array each, the block size a template parameter for the
+// sizes the model has (2D and 3D cells of N = 2 and N = 10), so the loops are unrolled and
+// vectorised. Eigen's dynamic-size PartialPivLU spent ~30% of a Movie 2.6 run in its blocked
+// kernels and triangular solves for 20 x 20 blocks (docs/NUMERICS.md "Kernel cost"). A zero pivot
+// gives non-finite factors, as Eigen's does: the integrator rejects such a step.
+#include <vector>
+
+namespace myxo {
+
+class BlockLU {
+ public:
+  // Factors blocks M_c = d I - J_c, where J holds the blocks side by side, column-major with
+  // leading dimension nb (J_c at J + c nb^2). Blocks are split over OpenMP threads when many.
+  void factorize(const double* J, int nb, int blocks, double d);
+  // x_c <- M_c^-1 x_c for every block; x holds the blocks' vectors one after the other.
+  void solve_in_place(double* x) const;
+  int block_size() const { return nb_; }
+
+ private:
+  int nb_ = 0, blocks_ = 0;
+  std::vector<double> lu_;  // per block: L (unit, below the diagonal) and U, column-major
+  std::vector<int> piv_;    // per block: the row swapped with row k at step k
+};
+
+}  // namespace myxo
