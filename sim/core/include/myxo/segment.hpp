@@ -133,8 +133,10 @@ inline Eigen::Matrix<double, D, 1> periodic_shift(const Eigen::Matrix<double, D,
   if (box <= 0) return V::Zero();
   const V delta = a - b;
   V out = V::Zero();
-  out.x() = std::nearbyint(delta.x() / box) * box;
-  out.y() = std::nearbyint(delta.y() / box) * box;
+  // Within half a box the rounded quotient is 0: skip the division (the same value, bit for bit).
+  const double half = 0.5 * box;
+  if (!(std::abs(delta.x()) < half)) out.x() = std::nearbyint(delta.x() / box) * box;
+  if (!(std::abs(delta.y()) < half)) out.y() = std::nearbyint(delta.y() / box) * box;
   return out;
 }
 
