@@ -8,6 +8,7 @@
 
 #include "myxo/forces.hpp"
 #include "myxo/init.hpp"
+#include "myxo/laws/guiding.hpp"
 #include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/neighbour_list.hpp"
@@ -159,6 +160,71 @@ TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the sa
     CHECK_FALSE(list.update(far, far.r, kCell.W, box, true));
     CHECK(list.update(far, far.r, 2 * kCell.W, box, true));  // another reach: rebuilt
   }
+}
+
+TEST_CASE("Model with a kept Verlet list: contacts and head-tail adhesion bit for bit those of a fresh Model") {
+  ModelParams m;
+  m.domain.periodic = true;
+  m.domain.side = std::sqrt(300 / 5e10);
+  m.law_values["guiding.head_tail_adhesion"] = 1;  // pairs seen by the guiding search too
+  m.law_values["guiding.max_force"] = 200e-12;
+  m.law_values["guiding.distance"] = 0.25e-6;
+  Rng rng(8);
+  Population pop = init::random(m.cell, 300, m.domain.side, false, rng);
+  for (int p = 0; p < pop.particles(); ++p) pop.r(p, 0) += rng.uniform(-0.5, 0.5) * m.cell.W;
+  Model kept(m);
+  Positions F0, F1, F2;
+  kept.forces(pop, pop.r, F0);  // the list is built here
+  for (int p = 0; p < pop.particles(); ++p) pop.r(p, 1) += rng.uniform(-0.45, 0.45) * NeighbourList::kDefaultSkin;
+  kept.forces(pop, pop.r, F1);  // kept: no particle moved skin/2
+  Model fresh(m);
+  fresh.forces(pop, pop.r, F2);
+  CHECK((F1 - F0).cwiseAbs().maxCoeff() > 0);
+  CHECK((F1 - F2).cwiseAbs().maxCoeff() == 0);
+  // The guiding term does act here (else the test would say nothing about its order).
+  ModelParams no = m;
+  no.law_values["guiding.head_tail_adhesion"] = 0;
+  Model unguided(no);
+  Positions Fu;
+  unguided.forces(pop, pop.r, Fu);
+  CHECK((F2 - Fu).cwiseAbs().maxCoeff() > 1e-12);
+}
+
+TEST_CASE("HeadTailGuiding sums its partners in segment-id order: any broad phase gives the same bits (D73)") {
+  ModelParams m;
+  m.domain.periodic = false;
+  m.law_values["guiding.head_tail_adhesion"] = 1;
+  m.law_values["guiding.max_force"] = 200e-12;
+  m.law_values["guiding.distance"] = 0.25e-6;
+  const GuidingGeometry g = GuidingGeometry::from(m);
+  // Columns of straight cells head to tail, 0.52 um apart, rows W apart: every head has three
+  // tails within W + d_g (ahead at 0.52 um and both diagonals at 0.72 um), in different bins.
+  Rng rng(21);
+  const int cols = 6, rows = 8, N = m.cell.N;
+  Population pop = init::random(m.cell, cols * rows, 100e-6, false, rng, false);
+  const double l0 = m.cell.l0(), span = (N - 1) * l0, gap = 0.52e-6;
+  for (int a = 0; a < cols; ++a)
+    for (int b = 0; b < rows; ++b) {
+      const int c = (b * 7 + a * 3) % (cols * rows);  // ids not in the order of the bins
+      pop.ke[c] = 1;                                  // head: particle 0, at the +x end
+      for (int i = 0; i < N; ++i) {
+        pop.r(c * N + i, 0) = a * (span + gap) + span - i * l0 + 1e-9 * b;
+        pop.r(c * N + i, 1) = b * m.cell.W;
+      }
+    }
+  const HeadTailGuiding term(GuidingCase::Adhesion, g);
+  BodyAxes ax;
+  compute_body_axes(pop, pop.r, 0, pop.cells(), ax, m.rules);
+  const auto with = [&](double reach) {
+    NeighbourGrid grid;
+    grid.build(pop, pop.r, reach, 0.0);
+    Positions F = Positions::Zero(pop.r.rows(), 2);
+    term.add(ForceContext{pop, pop.r, ax, &grid}, 0, pop.cells(), F);
+    return F;
+  };
+  const Positions bins = with(g.outer), one_bin = with(1.0);  // reach 1 m: one bin, candidates by id
+  CHECK(bins.cwiseAbs().maxCoeff() > 1e-12);
+  CHECK((bins - one_bin).cwiseAbs().maxCoeff() == 0);
 }
 
 TEST_CASE("Model::velocity: 1 and 2 threads bit-identical; the prepared list equals a term used alone") {

@@ -14,7 +14,7 @@ namespace myxo {
 
 class NeighbourList {
  public:
-  // 0.2 um: measured against 0.1 and 0.4 um on Movie 2.6 (docs/NUMERICS.md "Kernel cost").
+  // 0.2 um: measured against 0.1 and 0.4 um on Movie 2.6 (docs/MODEL.md D73).
   static constexpr double kDefaultSkin = 0.2e-6;  // m
 
   // One candidate pair seen from segment s: the other segment q and its first particle row.
