@@ -1,6 +1,7 @@
 #include "myxo/block_lu.hpp"
 
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 namespace myxo {
