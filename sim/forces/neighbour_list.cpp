@@ -12,10 +12,8 @@ bool NeighbourList::moved_too_far(const Positions& r, double box) const {
     double d2 = 0;
     for (int k = 0; k < D; ++k) {
       double d = r(p, k) - ref_(p, k);
-      if (box > 0 && k < 2) {  // whole cells are shifted by the box (wrap_cells_into_box)
-        if (d > half) d -= box * std::nearbyint(d / box);
-        else if (d < -half) d -= box * std::nearbyint(d / box);
-      }
+      // Whole cells are shifted by the box (wrap_cells_into_box): the minimum image.
+      if (box > 0 && k < 2 && std::abs(d) > half) d -= box * std::nearbyint(d / box);
       d2 += d * d;
     }
     if (!(d2 <= lim2)) return true;  // also a non-finite position
@@ -25,19 +23,18 @@ bool NeighbourList::moved_too_far(const Positions& r, double box) const {
 
 template <int D>
 void NeighbourList::build_pairs(const Population& pop) {
-  const int N = pop.N, spc = N - 1, nseg = pop.cells() * spc;
+  const int nseg = pop.cells() * (pop.N - 1);
   start_.assign(static_cast<size_t>(nseg) + 1, 0);
   partners_.clear();
   for (int s = 0; s < nseg; ++s) {
     grid_.for_each_candidate_once<D>(s, [&](int q) {
-      if (q != s) partners_.push_back({q, (q / spc) * N + q % spc});
+      if (q != s) partners_.push_back({q, pop.segment_row(q)});
     });
     start_[static_cast<size_t>(s) + 1] = static_cast<int>(partners_.size());
   }
 }
 
 bool NeighbourList::update(const Population& pop, const Positions& r, double reach, double box, bool pairs) {
-  ++updates_;
   if (reach == reach_ && box == box_ && (has_pairs_ || !pairs) && !moved_too_far(r, box)) return false;
   grid_.build(pop, r, reach + skin_, box);
   ref_ = r;

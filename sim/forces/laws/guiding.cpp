@@ -44,7 +44,7 @@ void for_each_partner(const Population& pop, const Positions& r, const Neighbour
   });
   std::sort(found.begin(), found.end());
   for (const int q : found) {
-    const int own = c * N + mine, other = (q / spc) * N + q % spc;
+    const int own = c * N + mine, other = pop.segment_row(q);
     fn(head ? solve<D>(r, own, other, box) : solve<D>(r, other, own, box));
   }
 }

@@ -104,7 +104,7 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   using V = VecD<D>;
   const int N = ctx.pop.N, spc = N - 1, cells = ctx.pop.cells(), nseg = cells * spc;
   const int blocks = (cells + kBlock - 1) / kBlock;
-  const double W2 = W_ * W_;
+  const double W2 = W_ * W_, reach = W_ * NeighbourGrid::kMargin;
   L.block.resize(static_cast<size_t>(blocks));
   L.own_begin.resize(static_cast<size_t>(nseg));
   L.own_end.resize(static_cast<size_t>(nseg));
@@ -133,7 +133,6 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
           const V a2 = at<D>(ctx.r, pq) + shift, b2 = at<D>(ctx.r, pq + 1) + shift;
           // Bounding boxes grown by W (with the grid's margin): a pair closer than W always
           // overlaps, so this only skips the candidates a Verlet list's skin adds.
-          const double reach = W_ * NeighbourGrid::kMargin;
           for (int k = 0; k < D; ++k)
             if (std::max(a1[k], b1[k]) + reach < std::min(a2[k], b2[k]) ||
                 std::max(a2[k], b2[k]) + reach < std::min(a1[k], b1[k]))
@@ -173,7 +172,7 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
         if (ctx.list && ctx.list->has_pairs()) {
           for (const NeighbourList::Partner* p = ctx.list->begin(s); p != ctx.list->end(s); ++p) solve(p->q, p->row);
         } else {
-          ctx.grid->template for_each_candidate_once<D>(s, [&](int y) { solve(y, (y / spc) * N + y % spc); });
+          ctx.grid->template for_each_candidate_once<D>(s, [&](int y) { solve(y, ctx.pop.segment_row(y)); });
         }
         L.own_begin[static_cast<size_t>(s)] = static_cast<int>(begin);
         L.own_end[static_cast<size_t>(s)] = static_cast<int>(out.size());

@@ -47,6 +47,8 @@ struct Population {
   int cells() const { return static_cast<int>(ke.size()); }
   int particles() const { return static_cast<int>(r.rows()); }
   int row(int cell, int i) const { return cell * N + i; }
+  // First particle row of segment s (segment i of cell c is s = c (N - 1) + i; its row is c N + i).
+  int segment_row(int s) const { return s + s / (N - 1); }
   // Index of the leading / trailing particle within a cell.
   int lead(int cell) const { return ke[cell] > 0 ? 0 : N - 1; }
   int trail(int cell) const { return ke[cell] > 0 ? N - 1 : 0; }

@@ -37,9 +37,7 @@ class NeighbourList {
   const Partner* end(int s) const { return partners_.data() + start_[static_cast<size_t>(s) + 1]; }
   bool has_pairs() const { return has_pairs_; }
 
-  double skin() const { return skin_; }
   long builds() const { return builds_; }
-  long updates() const { return updates_; }
   size_t pairs() const { return partners_.size(); }
 
  private:
@@ -54,7 +52,7 @@ class NeighbourList {
   bool has_pairs_ = false;
   std::vector<int> start_;
   std::vector<Partner> partners_;
-  long builds_ = 0, updates_ = 0;
+  long builds_ = 0;
 };
 
 }  // namespace myxo

@@ -6,10 +6,12 @@
 // Jacobian is only an approximation and is reused over several steps.
 //
 // Jacobian: block diagonal with one 2n x 2n block per OdeSystem::block_rows()
-// = n rows (one cell), by coloured forward differences: coordinate k of every
-// block is perturbed at once, so all blocks cost 2n extra rhs evaluations
-// (counted in stats().rhs_evaluations). Coupling between blocks (contacts)
-// leaks into the blocks slightly; the W-method tolerates it. Stage systems
+// = n rows (one cell), by coloured two-sided differences: coordinate k of every
+// block is perturbed at once. With block_jacobian they differentiate
+// OdeSystem::block_rhs, the terms within cells (exact under the colouring; not
+// counted in stats().rhs_evaluations), and the contacts are explicit; otherwise the
+// whole rhs (two counted evaluations per block coordinate), into whose blocks the
+// contacts leak. Stage systems
 // (I/(h gamma) - J_c) u = r are solved cell by cell with a dense LU (BlockLU).
 //
 // Error control as Dopri5, by the same StepController (step_controller.hpp) with the
