@@ -23,6 +23,24 @@ void drag(const BodyAxes& ax, const Positions& F, int row_first, int row_last, P
 }
 }  // namespace
 
+void AnisotropicDrag::velocity_of(const BodyAxes& ax, int p, const double* f, double* v,
+                                  const std::vector<uint8_t>* restricted) const {
+  const bool r = restricted && !restricted->empty() && (*restricted)[static_cast<size_t>(p)];
+  const double inv_n = r ? inv_restricted_ : inv_n_;
+  const int D = static_cast<int>(ax.t.cols());
+  const double* t = ax.t.data() + static_cast<Eigen::Index>(p) * D;
+  const double* n = ax.n.data() + static_cast<Eigen::Index>(p) * D;
+  double ft = 0, fn = 0, fb = 0;
+  for (int k = 0; k < D; ++k) {
+    ft += t[k] * f[k];
+    fn += n[k] * f[k];
+  }
+  const double* b = D == 3 ? ax.b.data() + static_cast<Eigen::Index>(p) * D : nullptr;
+  if (b)
+    for (int k = 0; k < D; ++k) fb += b[k] * f[k];
+  for (int k = 0; k < D; ++k) v[k] = ft * inv_t_ * t[k] + fn * inv_n * n[k] + (b ? fb * inv_n * b[k] : 0.0);
+}
+
 void AnisotropicDrag::velocity(const BodyAxes& ax, const Positions& F, int row_first, int row_last, Positions& v,
                                const std::vector<uint8_t>* restricted) const {
   const uint8_t* flags = restricted && !restricted->empty() ? restricted->data() : nullptr;

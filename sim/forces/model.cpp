@@ -93,6 +93,53 @@ bool Model::cell_velocity(const Population& pop, const Positions& r, Positions& 
   return true;
 }
 
+bool Model::add_cell_stiffness(const Population& pop, const Positions& r, Eigen::MatrixXd& J) {
+  std::vector<const ForceTerm*> stiff;
+  for (const auto& t : terms_)
+    if (t->needs_grid()) stiff.push_back(t.get());  // only those read other cells
+  if (stiff.empty()) return false;
+  prepare(pop, r);
+  const ForceContext ctx = context(pop, r);
+  const int cells = pop.cells();
+  const int blocks = (cells + kBlock - 1) / kBlock;
+  couplings_.resize(static_cast<size_t>(blocks));
+  bool any = false;
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks) reduction(|| : any)
+  for (int b = 0; b < blocks; ++b) {
+    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    compute_body_axes(pop, r, first, last, axes_, p_.rules);
+    std::vector<PairCoupling>& pairs = couplings_[static_cast<size_t>(b)];
+    pairs.clear();
+    CellStiffness K(J, pop.N, static_cast<int>(r.cols()), axes_, drag_, &pop.restricted, &pairs);
+    for (const ForceTerm* t : stiff) any = t->add_cell_stiffness(ctx, first, last, K) || any;
+  }
+  return any;
+}
+
+void Model::contact_residual(const Population& pop, const Positions& U, Positions& out) const {
+  if (out.rows() != U.rows() || out.cols() != U.cols()) out.resize(U.rows(), U.cols());
+  const int D = static_cast<int>(U.cols()), N = pop.N, cells = pop.cells();
+  const int blocks = static_cast<int>(couplings_.size());
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    const Eigen::Index r0 = static_cast<Eigen::Index>(b) * kBlock * N;
+    const Eigen::Index rows = static_cast<Eigen::Index>(std::min(cells, (b + 1) * kBlock) - b * kBlock) * N;
+    out.middleRows(r0, rows).setZero();
+    for (const PairCoupling& pc : couplings_[static_cast<size_t>(b)]) {  // in the fixed order they were added
+      const double* ux0 = U.data() + static_cast<Eigen::Index>(pc.px) * D;
+      const double* uy0 = U.data() + static_cast<Eigen::Index>(pc.py) * D;
+      double s = 0;  // n . (u_x + u_y)
+      for (int k = 0; k < D; ++k)
+        s += pc.n[k] * ((1 - pc.wx) * ux0[k] + pc.wx * ux0[D + k] + (1 - pc.wy) * uy0[k] + pc.wy * uy0[D + k]);
+      const double w[2] = {1 - pc.wx, pc.wx};
+      for (int a = 0; a < 2; ++a) {
+        double* o = out.data() + static_cast<Eigen::Index>(pc.px + a) * D;
+        for (int k = 0; k < D; ++k) o[k] += pc.k * w[a] * s * pc.mn[a][k];
+      }
+    }
+  }
+}
+
 bool Model::last_forces(const Population& pop, const Positions& r, Positions& F) const {
   if (!last_valid_ || last_r_.rows() != r.rows() || last_r_.cols() != r.cols() || last_ke_ != pop.ke) return false;
   if (std::memcmp(last_r_.data(), r.data(), sizeof(double) * static_cast<size_t>(r.size())) != 0) return false;

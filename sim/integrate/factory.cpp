@@ -21,7 +21,8 @@ std::unique_ptr<Integrator> make_integrator(const SolverParams& solver, double m
     return std::make_unique<Dopri5>(solver.atol, max_step, solver.initial_step, solver.min_step);
   if (solver.integrator == "rosenbrock")
     return std::make_unique<Rosenbrock>(solver.atol, kStiffMaxStepMargin * max_step, solver.initial_step, solver.min_step,
-                                        Rosenbrock::kJacobianMaxAge, solver.jacobian == "cells");
+                                        Rosenbrock::kJacobianMaxAge, solver.jacobian != "full",
+                                        solver.jacobian == "contacts");
   throw std::invalid_argument("unknown integrator '" + solver.integrator + "'; allowed: dopri5, rosenbrock");
 }
 

@@ -57,11 +57,12 @@ const Tableau& tableau() {
 }  // namespace
 
 Rosenbrock::Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age,
-                       bool block_jacobian)
+                       bool block_jacobian, bool block_coupling)
     : ctl_("Rosenbrock", atol, max_step, min_step, 3, /*predictive=*/true),
       jac_max_age_(std::max(1, jacobian_max_age)),
       explicit_(atol, max_step, initial_step, min_step),
-      block_jacobian_(block_jacobian) {
+      block_jacobian_(block_jacobian),
+      block_coupling_(block_coupling) {
   h_ = std::min(initial_step, max_step);
 }
 
@@ -146,9 +147,27 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
       }
     }
   }
+  coupled_ = local && block_coupling_ && sys.add_block_coupling(y, J_);
+  if (coupled_) ++stats_.rhs_evaluations;  // its broad phase
   ++jac_evals_;
   jac_age_ = 0;
   h_factored_ = 0;
+}
+
+void Rosenbrock::solve_stage(OdeSystem& sys, Positions& u) {
+  if (!coupled_) {
+    lu_.solve_in_place(u.data());
+    return;
+  }
+  // Block Jacobi on (I/(h g) - J - Q) u = r: the blocks bound each contact mode (D74), so the
+  // sweeps converge; a fixed count keeps one linear operator for all stages (a W-method).
+  rstage_ = u;
+  lu_.solve_in_place(u.data());
+  for (int k = 0; k < kCouplingSweeps; ++k) {
+    sys.block_residual(u, qstage_);
+    u = rstage_ + qstage_;
+    lu_.solve_in_place(u.data());
+  }
 }
 
 void Rosenbrock::factorize(double h) {
@@ -185,7 +204,7 @@ double Rosenbrock::step(OdeSystem& sys, double& t, Positions& y, double h_max) {
         ++stats_.rhs_evaluations;
         for (int j = 0; j < i; ++j) u += (T.c[i][j] * inv_h) * u_[j];
       }
-      lu_.solve_in_place(u.data());
+      solve_stage(sys, u);
     }
     ynew_ = y;
     err_.setZero();

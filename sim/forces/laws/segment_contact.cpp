@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "myxo/cell_stiffness.hpp"
 #include "myxo/laws/segment_contact.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/neighbour_list.hpp"
@@ -203,12 +204,9 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   L.rows = ctx.r.rows();
 }
 
-// Adds the listed contacts to the rows of cells [first, last): per segment, its contacts in
-// ascending order of the other segment's id (D40), the lower end's row first as before.
-template <int D>
-void SegmentContact::apply(const ForceContext& ctx, const ContactList& L, int first, int last, Positions& F) const {
-  using V = VecD<D>;
-  const int N = ctx.pop.N, spc = N - 1;
+template <class Fn>
+void SegmentContact::for_each_sorted(const ContactList& L, int N, int first, int last, Fn&& fn) const {
+  const int spc = N - 1;
   struct Item {
     long key;
     const Contact* ct;
@@ -228,19 +226,27 @@ void SegmentContact::apply(const ForceContext& ctx, const ContactList& L, int fi
         items.push_back({ct->s == x ? ct->q : ct->s, ct});
       }
       std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
-      for (const Item& it : items) {
-        V f;
-        for (int k = 0; k < D; ++k) f[k] = it.ct->f[k];
-        if (it.ct->s == x) {
-          at<D>(F, px) += (1 - it.ct->w_s) * f;
-          at<D>(F, px + 1) += it.ct->w_s * f;
-        } else {
-          at<D>(F, px) -= (1 - it.ct->w_q) * f;
-          at<D>(F, px + 1) -= it.ct->w_q * f;
-        }
-      }
+      for (const Item& it : items) fn(x, px, *it.ct, it.ct->s == x);
     }
   }
+}
+
+// Adds the listed contacts to the rows of cells [first, last): per segment, its contacts in
+// ascending order of the other segment's id (D40), the lower end's row first as before.
+template <int D>
+void SegmentContact::apply(const ForceContext& ctx, const ContactList& L, int first, int last, Positions& F) const {
+  using V = VecD<D>;
+  for_each_sorted(L, ctx.pop.N, first, last, [&](int, int px, const Contact& ct, bool is_s) {
+    V f;
+    for (int k = 0; k < D; ++k) f[k] = ct.f[k];
+    if (is_s) {
+      at<D>(F, px) += (1 - ct.w_s) * f;
+      at<D>(F, px + 1) += ct.w_s * f;
+    } else {
+      at<D>(F, px) -= (1 - ct.w_q) * f;
+      at<D>(F, px + 1) -= ct.w_q * f;
+    }
+  });
 }
 
 void SegmentContact::prepare(const ForceContext& ctx) {
@@ -252,19 +258,37 @@ void SegmentContact::prepare(const ForceContext& ctx) {
   });
 }
 
-void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
-  with_dim(ctx.r.cols(), [&](auto D) {
-    if (list_.built_for == ctx.r.data() && list_.rows == ctx.r.rows()) {
-      apply<D.value>(ctx, list_, first, last, F);
-      return;
-    }
-    ContactList local;  // used without prepare(): the whole population's list, for these rows
+const SegmentContact::ContactList& SegmentContact::list_at(const ForceContext& ctx, ContactList& local) const {
+  if (list_.built_for == ctx.r.data() && list_.rows == ctx.r.rows()) return list_;
+  with_dim(ctx.r.cols(), [&](auto D) {  // used without prepare(): the whole population's list
     if (interval_)
       build_list<D.value, true>(ctx, local);
     else
       build_list<D.value, false>(ctx, local);
-    apply<D.value>(ctx, local, first, last, F);
   });
+  return local;
+}
+
+void SegmentContact::add(const ForceContext& ctx, int first, int last, Positions& F) const {
+  ContactList local;
+  const ContactList& L = list_at(ctx, local);
+  with_dim(ctx.r.cols(), [&](auto D) { apply<D.value>(ctx, L, first, last, F); });
+}
+
+bool SegmentContact::add_cell_stiffness(const ForceContext& ctx, int first, int last, CellStiffness& K) const {
+  ContactList local;
+  const ContactList& L = list_at(ctx, local);
+  const int N = ctx.pop.N, D = static_cast<int>(ctx.r.cols());
+  for_each_sorted(L, N, first, last, [&](int, int px, const Contact& ct, bool is_s) {
+    double f2 = 0;
+    for (int k = 0; k < D; ++k) f2 += ct.f[k] * ct.f[k];
+    if (!(f2 > 0)) return;
+    const double inv = 1.0 / std::sqrt(f2);
+    const double n[3] = {ct.f[0] * inv, ct.f[1] * inv, D == 3 ? ct.f[2] * inv : 0.0};
+    const int y = is_s ? ct.q : ct.s;  // the other segment
+    K.add_pair(px, is_s ? ct.w_s : ct.w_q, ctx.pop.segment_row(y), is_s ? ct.w_q : ct.w_s, k_, n);
+  });
+  return true;
 }
 
 bool SegmentContact::segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const {

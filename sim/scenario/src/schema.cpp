@@ -188,9 +188,10 @@ std::vector<SKey> core_keys() {
   k.push_back(string_choice("solver.integrator", {"dopri5", "rosenbrock"},
                             [](S& s) -> std::string& { return s.model.solver.integrator; }, "2.2 (dopri5)",
                             "integrator (docs/NUMERICS.md)"));
-  k.push_back(string_choice("solver.jacobian", {"cells", "full"},
+  k.push_back(string_choice("solver.jacobian", {"cells", "contacts", "full"},
                             [](S& s) -> std::string& { return s.model.solver.jacobian; }, "",
-                            "rosenbrock's Jacobian: terms within cells, or the whole rhs (docs/NUMERICS.md)"));
+                            "rosenbrock's Jacobian: terms within cells, those plus each contact's stiffness on "
+                            "its own cells (D74), or the whole rhs (docs/NUMERICS.md)"));
   k.push_back(real_key<S>("solver.atol", unit::metre, Range::positive(), [](S& s) -> double& { return s.model.solver.atol; },
                           "2.2", "absolute tolerance on positions"));
   k.push_back(real_key<S>("solver.max_step", unit::second, Range::at_least(0),

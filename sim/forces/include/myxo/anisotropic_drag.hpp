@@ -17,6 +17,9 @@ class AnisotropicDrag {
   // restricted: per-particle flags, or nullptr / empty for none. v must have F's shape.
   void velocity(const BodyAxes& ax, const Positions& F, int row_first, int row_last, Positions& v,
                 const std::vector<uint8_t>* restricted = nullptr) const;
+  // v = M_p f for one particle row p: the same mobility (f and v: F.cols() entries).
+  void velocity_of(const BodyAxes& ax, int p, const double* f, double* v,
+                   const std::vector<uint8_t>* restricted = nullptr) const;
  private:
   double inv_t_, inv_n_, inv_restricted_;
 };

@@ -23,6 +23,7 @@
 
 namespace myxo {
 
+class CellStiffness;
 class NeighbourGrid;
 class NeighbourList;
 
@@ -76,6 +77,13 @@ class ForceTerm {
   virtual double reach() const { return 0; }
   // Whether it reads ctx.list's candidate pairs (the Model then keeps them with the grid).
   virtual bool uses_pairs() const { return false; }
+  // The stiff integrator's share of the term's forces between cells (docs/MODEL.md D74): adds to
+  // K, for cells [first, last) at ctx.r (after prepare()), an approximation of dF_a/dr_b for
+  // particles a, b of one cell that the within-cell Jacobian cannot see. False if it has none.
+  virtual bool add_cell_stiffness(const ForceContext& /*ctx*/, int /*first*/, int /*last*/,
+                                  CellStiffness& /*K*/) const {
+    return false;
+  }
   // The biofilm membership this term computes in prepare() (ForceContext::biofilm), or nullptr.
   virtual const std::vector<uint8_t>* biofilm() const { return nullptr; }
 };

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "myxo/anisotropic_drag.hpp"
+#include "myxo/cell_stiffness.hpp"
 #include "myxo/energy.hpp"
 #include "myxo/force_law.hpp"
 #include "myxo/neighbour_list.hpp"
@@ -42,6 +43,15 @@ class Model {
   // per-cell Jacobian is taken of, where perturbing one coordinate of every cell at once is
   // exact. False (v untouched) in scenes whose within-cell terms need a shared pass (3D biofilm).
   bool cell_velocity(const Population& pop, const Positions& r, Positions& v);
+  // Adds to the block-diagonal velocity Jacobian J ((D N) x (D N cells), CellStiffness's layout)
+  // the terms' stiffness between cells on each cell's own particles, times the mobility at r
+  // (docs/MODEL.md D74): the part of dr/dt's derivative that cell_velocity() leaves out, as far
+  // as the terms give it. False (J untouched) when no term has one. Evaluates the broad phase.
+  // It keeps the pairs between cells whose coupling the blocks leave out (CellStiffness).
+  bool add_cell_stiffness(const Population& pop, const Positions& r, Eigen::MatrixXd& J);
+  // out = Q U, the coupling between cells that the last add_cell_stiffness() left out of J's
+  // blocks (J_true = J_blocks + Q), with the mobility of that state: zero rows where no pair acts.
+  void contact_residual(const Population& pop, const Positions& U, Positions& out) const;
   // Total force per particle at r (excluding drag).
   void forces(const Population& pop, const Positions& r, Positions& F);
 
@@ -107,6 +117,7 @@ class Model {
   double grid_reach_ = 0;     // the largest reach of the terms that read it (m)
   bool pairs_needed_ = false; // some term reads the list's candidate pairs
   NeighbourList list_;        // the broad phase, kept across evaluations (D73)
+  std::vector<std::vector<PairCoupling>> couplings_;  // add_cell_stiffness()'s, per block of cells
   BodyAxes axes_;
   Positions F_;
   Positions Fe_, Fc_, v_;  // power(): split forces and velocity

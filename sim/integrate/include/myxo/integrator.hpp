@@ -23,6 +23,14 @@ class OdeSystem {
   // block-diagonal Jacobian: perturbing one coordinate of every block at once then leaks nothing
   // from one block into another. False (dydt untouched) when the system has no such split.
   virtual bool block_rhs(const Positions& /*y*/, Positions& /*dydt*/) { return false; }
+  // Adds to the block-diagonal Jacobian J of block_rhs (block_rows() D rows, one block after the
+  // other in its columns) an approximation of what couples blocks, on each block's own rows and
+  // columns (the myxo model: the contacts' stiffness, docs/MODEL.md D74). False (J untouched)
+  // when the system has none.
+  virtual bool add_block_coupling(const Positions& /*y*/, Eigen::MatrixXd& /*J*/) { return false; }
+  // out = Q U, what couples the blocks and the last add_block_coupling() left out of them (the
+  // whole Jacobian is J + Q), for iterating on the stage systems (block Jacobi).
+  virtual void block_residual(const Positions& U, Positions& out) { out.setZero(U.rows(), U.cols()); }
   // True where y lies on or next to a point at which rhs is not differentiable because the
   // geometry is degenerate (the myxo model: a spring shorter than l0/10, a bend within 0.01 rad
   // of pi): there a Jacobian describes one side of a jump, and the stiff integrator steps

@@ -9,9 +9,10 @@
 // = n rows (one cell), by coloured two-sided differences: coordinate k of every
 // block is perturbed at once. With block_jacobian they differentiate
 // OdeSystem::block_rhs, the terms within cells (exact under the colouring; not
-// counted in stats().rhs_evaluations), and the contacts are explicit; otherwise the
-// whole rhs (two counted evaluations per block coordinate), into whose blocks the
-// contacts leak. Stage systems
+// counted in stats().rhs_evaluations), and the contacts are explicit, unless block_coupling
+// adds OdeSystem::add_block_coupling (each contact's stiffness on its own cells, D74);
+// otherwise the whole rhs (two counted evaluations per block coordinate), into whose blocks
+// the contacts leak. Stage systems
 // (I/(h gamma) - J_c) u = r are solved cell by cell with a dense LU (BlockLU).
 //
 // Error control as Dopri5, by the same StepController (step_controller.hpp) with the
@@ -46,8 +47,11 @@ class Rosenbrock final : public Integrator {
   // block_jacobian: differentiate OdeSystem::block_rhs (the within-block part) where the system
   // has one, else (or when false) the whole rhs.
   static constexpr int kJacobianMaxAge = 10;
+  static constexpr int kCouplingSweeps = 2;
+  // block_coupling (with block_jacobian): add OdeSystem::add_block_coupling to each block (the
+  // contacts' stiffness on their own cells, "contacts" in the scenario).
   Rosenbrock(double atol, double max_step, double initial_step, double min_step, int jacobian_max_age = kJacobianMaxAge,
-             bool block_jacobian = false);
+             bool block_jacobian = false, bool block_coupling = false);
   std::string name() const override { return "rosenbrock"; }
   double step(OdeSystem& sys, double& t, Positions& y, double h_max) override;
   // The Jacobian is kept (a W-method needs only an approximation): events change
@@ -68,6 +72,9 @@ class Rosenbrock final : public Integrator {
  private:
   void compute_jacobian(OdeSystem& sys, double t, const Positions& y);
   void factorize(double h);
+  // u = the stage system's solution for right-hand side u: the blocks' LU, then, when the
+  // Jacobian has the system's block coupling, kCouplingSweeps block-Jacobi sweeps on its residual.
+  void solve_stage(OdeSystem& sys, Positions& u);
   double explicit_step(OdeSystem& sys, double& t, Positions& y, double h_max);
 
   StepController ctl_;  // order 3: the embedded solution is of order 2
@@ -84,7 +91,9 @@ class Rosenbrock final : public Integrator {
   BlockLU lu_;         // (I/(h gamma) - J_c) per block, at h_factored_
   Positions f0_, ytmp_, ftmp_, fback_, ynew_, err_;
   Positions fcell_;  // the within-block rhs at y (block_rhs), when the system has one
-  bool block_jacobian_ = false;
+  bool block_jacobian_ = false, block_coupling_ = false;
+  bool coupled_ = false;       // the Jacobian holds the system's block coupling (add_block_coupling)
+  Positions rstage_, qstage_;  // solve_stage's right-hand side and residual
   Positions u_[4];
 };
 

@@ -86,6 +86,10 @@ class Simulation final : private OdeSystem {
   void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
   int block_rows() const override { return pop_.N; }
   bool block_rhs(const Positions& y, Positions& dydt) override { return model_.cell_velocity(pop_, y, dydt); }
+  bool add_block_coupling(const Positions& y, Eigen::MatrixXd& J) override {
+    return model_.add_cell_stiffness(pop_, y, J);
+  }
+  void block_residual(const Positions& U, Positions& out) override { model_.contact_residual(pop_, U, out); }
   bool degenerate(const Positions& y) const override { return model_.degenerate_geometry(pop_, y); }
   // Largest particle displacement of the step; throws on a non-finite state.
   double check_step(const Positions& before, double h);

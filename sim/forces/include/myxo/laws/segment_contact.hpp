@@ -36,6 +36,9 @@ class SegmentContact final : public ForceTerm {
   // Strain energy per segment of cells [first, last) (thesis 5.2): each contact's
   // (1/2) k^c (W - d)^2 split half to each of its two segments. out has cells*(N-1) entries.
   bool segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const override;
+  // Each contact as a pair k^c (W - d) along the force's direction, at the (1-P), P split
+  // (CellStiffness::add_pair; docs/MODEL.md D74).
+  bool add_cell_stiffness(const ForceContext& ctx, int first, int last, CellStiffness& K) const override;
  private:
   // Calls fn(own segment id, own segment start row, whether it is segment 1 of the canonical
   // pair, closest points, a1, b1, a2, b2) for every contact of cell c's segments.
@@ -67,6 +70,12 @@ class SegmentContact final : public ForceTerm {
   void build_list(const ForceContext& ctx, ContactList& list) const;
   template <int D>
   void apply(const ForceContext& ctx, const ContactList& list, int first, int last, Positions& F) const;
+  // Calls fn(segment x, its first row px, contact, x is its segment 1) for every contact of the
+  // segments of cells [first, last), per segment in ascending order of the other segment's id.
+  template <class Fn>
+  void for_each_sorted(const ContactList& L, int N, int first, int last, Fn&& fn) const;
+  // The list at ctx.r: list_ if prepare() built it there, else a new one in `local`.
+  const ContactList& list_at(const ForceContext& ctx, ContactList& local) const;
   ContactList list_;
   double k_, W_, box_;
   bool chapter3_, interval_;
