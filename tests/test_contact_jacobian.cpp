@@ -2,6 +2,7 @@
 // each contact's stiffness on its own cell's particles, against finite differences of the
 // contact forces; the drag's mobility; and rosenbrock with it against a tight dopri5.
 #include <doctest/doctest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <string>
@@ -235,4 +236,28 @@ TEST_CASE("rosenbrock with the contacts in its Jacobian, on a packed jam: as acc
     CHECK(err <= 5 * mr.solver.atol);
   }
   CHECK(2 * steps[1] < steps[0]);
+}
+
+TEST_CASE("the contacts' Jacobian and its couplings: 1 and 2 threads bit-identical") {
+  ModelParams m;
+  m.domain.periodic = true;
+  m.domain.side = std::sqrt(300 / 5e10);
+  Rng rng(3);
+  Population pop = init::random(m.cell, 300, m.domain.side, false, rng);  // 10 blocks of 32 cells
+  for (int p = 0; p < pop.particles(); ++p) pop.r(p, 0) += rng.uniform(-0.5, 0.5) * m.cell.W;
+  Positions U(pop.r.rows(), 2);
+  for (Eigen::Index i = 0; i < U.rows(); ++i) U.row(i) << rng.uniform(-1, 1), rng.uniform(-1, 1);
+  Eigen::MatrixXd J[2];
+  Positions QU[2];
+  for (int t = 0; t < 2; ++t) {
+    omp_set_num_threads(t + 1);
+    Model model(m);
+    J[t] = Eigen::MatrixXd::Zero(2 * pop.N, 2 * pop.N * pop.cells());
+    REQUIRE(model.add_cell_stiffness(pop, pop.r, J[t]));
+    model.contact_residual(pop, U, QU[t]);
+  }
+  CHECK(J[0].cwiseAbs().maxCoeff() > 0);
+  CHECK(QU[0].cwiseAbs().maxCoeff() > 0);
+  CHECK((J[0].array() == J[1].array()).all());
+  CHECK((QU[0].array() == QU[1].array()).all());
 }
