@@ -17,6 +17,7 @@
 #include "myxo/pipeline.hpp"
 #include "myxo/segment.hpp"
 #include "myxo/simulation.hpp"
+#include "support/test_support.hpp"
 
 using namespace myxo;
 
@@ -225,11 +226,7 @@ TEST_CASE("rosenbrock with the contacts in its Jacobian, on a packed jam: as acc
     mr.solver.jacobian = jacobians[j];
     Simulation s(mr, start, 1, 1);
     s.advance_to(20.0);
-    double err = 0;
-    for (Eigen::Index p = 0; p < start.r.rows(); ++p) {
-      const Eigen::Vector2d a = ref.population().r.row(p), b = s.population().r.row(p);
-      err = std::max(err, (a - b - periodic_shift(a, b, mr.domain.side)).norm());
-    }
+    const double err = test::max_distance(ref.population().r, s.population().r, mr.domain.side);
     steps[j] = s.stats().accepted + s.stats().rejected;
     MESSAGE(jacobians[j] << ": " << s.stats().accepted << " steps (" << s.stats().rejected << " rejected), "
                          << s.stats().rhs_evaluations << " rhs, error at 20 s " << err / mr.solver.atol << " atol");

@@ -480,11 +480,7 @@ TEST_CASE("rosenbrock: the within-cell Jacobian needs fewer evaluations than the
     mr.solver.jacobian = jac;
     Simulation s(mr, start, 1, 1);
     s.advance_to(20.0);
-    double err = 0;
-    for (Eigen::Index p = 0; p < start.r.rows(); ++p) {
-      const Eigen::Vector2d a = ref.population().r.row(p), b = s.population().r.row(p);
-      err = std::max(err, (a - b - periodic_shift(a, b, m.domain.side)).norm());
-    }
+    const double err = test::max_distance(ref.population().r, s.population().r, m.domain.side);
     evals[j] = s.stats().rhs_evaluations;
     MESSAGE(jac << ": " << s.stats().accepted << " steps (" << s.stats().rejected << " rejected), "
                 << s.stats().rhs_evaluations << " rhs, error at 20 s " << err / m.solver.atol << " atol");

@@ -2,6 +2,7 @@
 // Helpers shared by several test files: hand-built frames and scratch directories.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include "myxo/h5md.hpp"
 #include "myxo/params.hpp"
 #include "myxo/population.hpp"
+#include "myxo/segment.hpp"
 
 namespace myxo::test {
 
@@ -26,6 +28,17 @@ inline void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1
     f.position.push_back(y0 - i * l0 * std::sin(angle));
   }
   f.direction.push_back(k);
+}
+
+// The largest distance between the same particle in two 2D states, minimum image in a periodic
+// box of side `box` (0: open plane).
+inline double max_distance(const Positions& a, const Positions& b, double box) {
+  double err = 0;
+  for (Eigen::Index p = 0; p < a.rows(); ++p) {
+    const Eigen::Vector2d x = a.row(p), y = b.row(p);
+    err = std::max(err, (x - y - periodic_shift(x, y, box)).norm());
+  }
+  return err;
 }
 
 // Table 2.1 cells on the open plane, no reversals: nothing but the model's forces.
