@@ -2,11 +2,15 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "myxo/forces.hpp"
 #include "myxo/init.hpp"
 #include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
+#include "myxo/pipeline.hpp"
+#include "myxo/scenario.hpp"
 #include "myxo/simulation.hpp"
 
 using namespace myxo;
@@ -130,4 +134,34 @@ TEST_CASE("first steps of a 500-cell random population: no blow-up (contact forc
   // After 1 s, cells placed nearly touching collide head on (~20 pN measured): bounded by the
   // engine force of one cell, not a blow-up.
   CHECK(f2 < m.cell.F_e);
+}
+
+// D75: Movie 2.9's packed aligned start is exactly symmetric: straight cells in lanes, heading
+// +x or -x, meeting head-on on one line. The angular springs then act only through rounding, so
+// rigid and flexible cells (Movies 2.9 and 2.10) run the same trajectory to 1e-21 m (2.6e-22 m
+// when written); init.jitter breaks the symmetry (0.73 um apart after 20 s).
+TEST_CASE("init.jitter (D75): moves every particle by at most jitter; on the packed start B then matters") {
+  const auto start = [](const std::string& movie, double jitter_um) {
+    Scenario s = load_scenario(std::string(MYXO_SOURCE_DIR) + "/scenarios/movie-" + movie + ".toml");
+    apply_overrides(s, {"init.cells=40", "reversal.enabled=false", "solver.integrator=dopri5",
+                        "init.jitter=" + std::to_string(jitter_um)});
+    return std::make_pair(s, initial_population(s, s.model));
+  };
+  const auto [s0, exact] = start("2.9", 0);
+  const auto [s1, jittered] = start("2.9", 1e-4);
+  const Eigen::ArrayXXd d = (jittered.r - exact.r).array().abs();
+  CHECK(d.maxCoeff() <= 1e-10);
+  CHECK(d.maxCoeff() > 0.5e-10);
+  CHECK((d > 0).count() == d.size());
+  CHECK((start("2.9", 1e-4).second.r.array() == jittered.r.array()).all());  // the same stream
+  // 20 s of dopri5: rigid (2.9) and flexible (2.10) cells.
+  const auto run = [](const std::pair<Scenario, Population>& sp) {
+    Simulation sim(sp.first.model, sp.second, sp.first.seed, 1);
+    sim.advance_to(20.0);
+    return Positions(sim.population().r);
+  };
+  const Positions rigid = run(start("2.9", 0)), flexible = run(start("2.10", 0));
+  CHECK((rigid - flexible).cwiseAbs().maxCoeff() < 1e-21);  // B does not act: the cells stay straight
+  const Positions rigid_j = run(start("2.9", 1e-4)), flexible_j = run(start("2.10", 1e-4));
+  CHECK((rigid_j - flexible_j).cwiseAbs().maxCoeff() > 1e-7);
 }

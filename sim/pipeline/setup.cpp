@@ -90,6 +90,11 @@ static Population initial_population_of(const Scenario& s, const ModelParams& m)
 Population initial_population(const Scenario& s, const ModelParams& m) {
   try {
     Population p = initial_population_of(s, m);
+    if (s.init.jitter > 0) {  // its own stream: the placement and the run's streams are unchanged (D75)
+      Rng jit(s.seed * 0x9E3779B97F4A7C15ull + 0x4F1BBCDCBFA53E0Bull);
+      for (Eigen::Index i = 0; i < p.r.rows(); ++i)
+        for (int d = 0; d < 2; ++d) p.r(i, d) += jit.uniform(-s.init.jitter, s.init.jitter);
+    }
     if (scene_dim(m) == 3) {  // 2D starts lie on the substratum (6.2); their own stream for the roughness
       Rng rough(s.seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull);
       return init::on_substratum(p, m.cell.W, s.init.roughness, &rough);

@@ -160,6 +160,10 @@ std::vector<SKey> core_keys() {
                           [](S& s) -> double& { return s.init.roughness; }, "",
                           "model.dim = 3: a 2D start's particles lie at W/2 + uniform [0, roughness) (docs/MODEL.md D68)",
                           "below surface_tension.separation d_e (0.05 um): every particle still touches the substratum"));
+  k.push_back(real_key<S>("init.jitter", unit::um, Range::between(0, 0.05),
+                          [](S& s) -> double& { return s.init.jitter; }, "",
+                          "every particle of the start moved by uniform [-jitter, jitter] in x and y, its own random stream: "
+                          "breaks a packed start's exact symmetry (docs/MODEL.md D75)"));
   k.push_back(int_key<S>("init.frame", Range::at_least(-1), [](S& s) -> int& { return s.init.frame; }, "",
                          "h5md: frame index", "-1: last frame"));
   k.back().range.hi = std::numeric_limits<int>::max();

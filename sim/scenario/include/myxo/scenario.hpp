@@ -42,6 +42,7 @@ struct InitParams {
   int frame = -1;                 // H5md: frame index (-1: last)
   double height = 0;              // Dropped: top of the slab the cells are placed in, m (0: automatic)
   double roughness = 0;           // model.dim = 3: 2D starts lie at W/2 + uniform [0, roughness), m
+  double jitter = 0;              // every particle moved by uniform [-jitter, jitter] in x and y, m (D75)
 };
 
 struct OutputParams {
