@@ -136,10 +136,10 @@ TEST_CASE("first steps of a 500-cell random population: no blow-up (contact forc
   CHECK(f2 < m.cell.F_e);
 }
 
-// D75: Movie 2.9's packed aligned start is exactly symmetric: straight cells in lanes, heading
-// +x or -x, meeting head-on on one line. The angular springs then act only through rounding, so
-// rigid and flexible cells (Movies 2.9 and 2.10) run the same trajectory to 1e-21 m (2.6e-22 m
-// when written); init.jitter breaks the symmetry (0.73 um apart after 20 s).
+// D75: Movie 2.9's packed aligned start is exactly symmetric: straight cells in lanes along x,
+// heading +x or -x, meeting head-on on one line, so the angular springs do not act on it. Whether
+// and when rounding breaks that symmetry depends on the build (one build kept rigid and flexible
+// cells within 2.6e-22 m over 20 s of dopri5, CI's 5.4e-10 m); init.jitter breaks it for sure.
 TEST_CASE("init.jitter (D75): moves every particle by at most jitter; on the packed start B then matters") {
   const auto start = [](const std::string& movie, double jitter_um) {
     Scenario s = load_scenario(std::string(MYXO_SOURCE_DIR) + "/scenarios/movie-" + movie + ".toml");
@@ -160,8 +160,9 @@ TEST_CASE("init.jitter (D75): moves every particle by at most jitter; on the pac
     sim.advance_to(20.0);
     return Positions(sim.population().r);
   };
-  const Positions rigid = run(start("2.9", 0)), flexible = run(start("2.10", 0));
-  CHECK((rigid - flexible).cwiseAbs().maxCoeff() < 1e-21);  // B does not act: the cells stay straight
+  // The exact start: every cell lies on one line y = const, bit for bit (no bend to act on).
+  for (int c = 0; c < exact.cells(); ++c)
+    for (int i = 1; i < exact.N; ++i) CHECK(exact.r(c * exact.N + i, 1) == exact.r(c * exact.N, 1));
   const Positions rigid_j = run(start("2.9", 1e-4)), flexible_j = run(start("2.10", 1e-4));
   CHECK((rigid_j - flexible_j).cwiseAbs().maxCoeff() > 1e-7);
 }
