@@ -17,6 +17,7 @@ Model::Model(const ModelParams& params)
       grid_needed_ = true;
       grid_reach_ = std::max(grid_reach_, term->reach());
       pairs_needed_ |= term->uses_pairs();
+      between_cells_.push_back(term.get());  // only the terms that read the broad phase act between cells
     }
     if (!biofilm_term_ && term->biofilm()) biofilm_term_ = term.get();
     terms_.push_back(std::move(term));
@@ -94,10 +95,7 @@ bool Model::cell_velocity(const Population& pop, const Positions& r, Positions& 
 }
 
 bool Model::add_cell_stiffness(const Population& pop, const Positions& r, Eigen::MatrixXd& J) {
-  std::vector<const ForceTerm*> stiff;
-  for (const auto& t : terms_)
-    if (t->needs_grid()) stiff.push_back(t.get());  // only those read other cells
-  if (stiff.empty()) return false;
+  if (between_cells_.empty()) return false;
   prepare(pop, r);
   const ForceContext ctx = context(pop, r);
   const int cells = pop.cells();
@@ -111,7 +109,7 @@ bool Model::add_cell_stiffness(const Population& pop, const Positions& r, Eigen:
     std::vector<PairCoupling>& pairs = couplings_[static_cast<size_t>(b)];
     pairs.clear();
     CellStiffness K(J, pop.N, static_cast<int>(r.cols()), axes_, drag_, &pop.restricted, &pairs);
-    for (const ForceTerm* t : stiff) any = t->add_cell_stiffness(ctx, first, last, K) || any;
+    for (const ForceTerm* t : between_cells_) any = t->add_cell_stiffness(ctx, first, last, K) || any;
   }
   return any;
 }

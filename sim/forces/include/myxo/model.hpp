@@ -118,6 +118,7 @@ class Model {
   bool pairs_needed_ = false; // some term reads the list's candidate pairs
   NeighbourList list_;        // the broad phase, kept across evaluations (D73)
   std::vector<std::vector<PairCoupling>> couplings_;  // add_cell_stiffness()'s, per block of cells
+  std::vector<const ForceTerm*> between_cells_;  // the terms that read the broad phase (add_cell_stiffness)
   BodyAxes axes_;
   Positions F_;
   Positions Fe_, Fc_, v_;  // power(): split forces and velocity
