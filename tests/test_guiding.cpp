@@ -244,3 +244,54 @@ TEST_CASE("guiding.form = axis: d_g is the axis distance, the force at its edge 
   CHECK_THROWS_WITH_AS(parse_scenario("[guiding]\nactive_following = true\nhead_tail_adhesion = true\n", "x.toml"),
                        doctest::Contains("at most one of guiding.head_tail_adhesion"), ScenarioError);
 }
+
+TEST_CASE("guiding.taper: the edge value falls linearly to zero beyond W + d_g; 0 is the thesis's step (D76)") {
+  const double d_g = 0.25e-6, F_max = 200e-12, taper = 0.05e-6;
+  for (const char* which : kCases) {
+    CAPTURE(which);
+    ModelParams m = guided(200, 0.25, which);
+    ModelParams tapered = m;
+    tapered.law_values["guiding.taper"] = taper;
+    const ModelParams off = unguided(m);
+    const int N = m.cell.N;
+    // The pull on the follower's head (row 0, +x) at a gap: thesis law, tapered law.
+    auto pull = [&](const ModelParams& mm, double gap) {
+      const Population p = follower_and_leader(m.cell, gap);
+      return (forces(mm, p) - forces(off, p))(0, 0);
+    };
+    // Inside the thesis range the two laws are the same, bit for bit, at the edge too.
+    for (double gap : {0.1 * d_g, 0.7 * d_g, d_g * (1 - 1e-9)}) CHECK(pull(tapered, gap) == pull(m, gap));
+    // Beyond it: the thesis's force is zero at once, the tapered one F^g_max (1 - x / taper).
+    for (double x : {1e-6, 0.25, 0.5, 0.9}) {
+      CAPTURE(x);
+      const double gap = d_g + x * taper;
+      CHECK(pull(m, gap) == 0);
+      if (std::string(which) == "guiding.passive_following") {
+        CHECK(pull(tapered, gap) == 0);  // straight head-on pair: all of it is along the body
+      } else {
+        CHECK(pull(tapered, gap) == doctest::Approx(F_max * (1 - x)).epsilon(1e-6));
+      }
+    }
+    for (double gap : {d_g + taper * (1 + 1e-6), d_g + 2 * taper}) CHECK(pull(tapered, gap) == 0);
+    // The term's reach (the broad phase's bin) grows by the taper, and so does the engagement of D30.
+    const GuidingGeometry g = GuidingGeometry::from(m), gt = GuidingGeometry::from(tapered);
+    CHECK(HeadTailGuiding(GuidingCase::Active, gt).reach() == doctest::Approx(m.cell.W + d_g + taper).epsilon(1e-12));
+    CHECK(HeadTailGuiding(GuidingCase::Active, g).reach() == doctest::Approx(m.cell.W + d_g).epsilon(1e-12));
+    Population p = follower_and_leader(m.cell, d_g + 0.5 * taper);
+    std::vector<char> held;
+    HeadEngagement(g).engaged(p, held);
+    CHECK(held[0] == 0);
+    HeadEngagement(gt).engaged(p, held);
+    CHECK(held[0] == 1);
+    CHECK(held[1] == 0);
+    (void)N;
+  }
+}
+
+TEST_CASE("guiding.taper: a scenario key in um, 0 .. 0.25, default 0") {
+  const Scenario s = parse_scenario("[guiding]\nactive_following = true\ntaper = 0.05\n", "x.toml");
+  CHECK(s.model.law_values.at("guiding.taper") == doctest::Approx(0.05e-6).epsilon(1e-12));
+  CHECK(GuidingGeometry::from(parse_scenario("", "x.toml").model).taper == 0);
+  CHECK_THROWS_WITH(parse_scenario("[guiding]\nactive_following = true\ntaper = 0.3\n", "x.toml"),
+                    doctest::Contains("x.toml: guiding.taper"));
+}

@@ -59,6 +59,7 @@ GuidingGeometry GuidingGeometry::from(const ModelParams& m) {
   g.k = F_max / d_g;
   g.W = m.cell.W;
   g.outer = axis ? d_g : m.cell.W + d_g;
+  g.taper = law_value(m, guiding_key::taper, 0.0);
   g.box = m.domain.periodic ? m.domain.side : 0.0;
   return g;
 }
@@ -75,7 +76,7 @@ std::string HeadTailGuiding::name() const {
 template <int D>
 VecD<D> HeadTailGuiding::force(const HeadTailPair<D>& p) const {
   if (!g_.acts(p.d)) return VecD<D>::Zero();
-  return (-g_.k * (p.d - g_.W) / p.d) * p.delta;  // delta points from the tail to the head: pull the head back
+  return (-g_.magnitude(p.d) / p.d) * p.delta;  // delta points from the tail to the head: pull the head back
 }
 
 void HeadTailGuiding::add(const ForceContext& ctx, int first, int last, Positions& F) const {
@@ -118,11 +119,11 @@ std::vector<Key<ModelParams>> GuidingLaw::keys() const {
 void HeadEngagement::engaged(const Population& pop, std::vector<char>& out) {
   out.assign(static_cast<size_t>(pop.cells()), 0);
   if (pop.N < 2 || pop.cells() == 0) return;
-  grid_.build(pop, pop.r, g_.outer, g_.box);
+  grid_.build(pop, pop.r, g_.end(), g_.box);
   with_dim(pop.r.cols(), [&](auto D) {
     for (int c = 0; c < pop.cells(); ++c)
       for_each_partner<D.value>(pop, pop.r, grid_, g_.box, c, Role::Head, [&](const HeadTailPair<D.value>& p) {
-        if (p.d < g_.outer) out[static_cast<size_t>(c)] = 1;
+        if (p.d < g_.end()) out[static_cast<size_t>(c)] = 1;
       });
   });
 }

@@ -1,5 +1,6 @@
 // Guiding case (a), head-to-tail adhesion (thesis 5.2): the registered law, which also owns the keys
-// the three guiding cases share (F^g_max, d_g, the form of the range) and their consistency checks.
+// the three guiding cases share (F^g_max, d_g, the form of the range, its taper) and their
+// consistency checks.
 // The geometry and the force are laws/guiding.cpp's.
 #include "myxo/laws/head_tail_adhesion.hpp"
 
@@ -18,6 +19,10 @@ struct Law final : GuidingLaw {
                               "largest guiding force F^g_max, reached at the outer edge of the range (guiding.form gap)"));
     k.push_back(law_value_key(gk::distance, KeyType::Real, unit::um, Range::positive(), gk::distance_default,
                               "5.2 (D28)", "guiding distance d_g: the gap d - W (form gap) or the distance d (form axis)"));
+    k.push_back(law_value_key(gk::taper, KeyType::Real, unit::um, Range::between(0, 0.25), 0.0, "",
+                              "width over which the force falls linearly from its edge value to zero beyond the range "
+                              "(docs/MODEL.md D76)",
+                              "0: the thesis's step to zero at the edge; > 0 makes the right-hand side continuous"));
     Key<ModelParams> form;
     form.path = gk::form;
     form.type = KeyType::Choice;

@@ -9,7 +9,8 @@
 //   (c) PassiveFollowing  only the component of (b) normal to the follower's body (its tangent
 //                         t_i at each head particle): steering, never a push along the axis
 // Keys (values in ModelParams::law_values): guiding.head_tail_adhesion, guiding.active_following,
-// guiding.passive_following (at most one), guiding.max_force, guiding.distance, guiding.form.
+// guiding.passive_following (at most one), guiding.max_force, guiding.distance, guiding.form,
+// guiding.taper.
 #include <vector>
 
 #include "myxo/force_law.hpp"
@@ -26,6 +27,7 @@ inline constexpr const char* passive = "guiding.passive_following";
 inline constexpr const char* max_force = "guiding.max_force";
 inline constexpr const char* distance = "guiding.distance";
 inline constexpr const char* form = "guiding.form";  // law_values: 0 = "gap", 1 = "axis"
+inline constexpr const char* taper = "guiding.taper";  // D76: 0 = the thesis's step to zero at the edge
 inline constexpr double max_force_default = 200e-12;  // thesis 5.2: 200 pN unless a movie says 100 or 1000
 inline constexpr double distance_default = 0.25e-6;   // thesis 5.2 "2.5 um (i.e. half of ... W)": W/2, D28
 }  // namespace guiding_key
@@ -36,16 +38,28 @@ inline constexpr const char* reversal_suppression_key = "reversal.suppression";
 // Where the force acts and how strong it is. form "gap" (D28, default): d_g is the gap d - W, the
 // force acts for W < d < W + d_g and reaches F^g_max at d = W + d_g. form "axis" (the thesis's words
 // read literally): d_g is the axis distance, the force acts for W < d < d_g (d_g > W) and reaches
-// F^g_max (d_g - W)/d_g at its edge.
+// F^g_max (d_g - W)/d_g at its edge. taper (D76, default 0): the thesis's force drops from its edge
+// value to zero at d = outer; with taper > 0 it falls linearly to zero over outer < d < outer +
+// taper instead, so the right-hand side is continuous (the thesis's law is the limit taper -> 0).
 struct GuidingGeometry {
   double k = 0;      // k^g = F^g_max / d_g, N/m
   double W = 0;      // cell width, m
-  double outer = 0;  // the range's outer bound on d, m
+  double outer = 0;  // the thesis range's outer bound on d, m
+  double taper = 0;  // width of the linear fall to zero beyond outer, m (0: the thesis's step)
   double box = 0;    // periodic side, 0: open plane
 
   static GuidingGeometry from(const ModelParams& m);  // from the guiding.* keys
-  // The pair is inside the guiding range (the force may act): W < d < outer.
-  bool acts(double d) const { return d > W && d < outer; }
+  // Where the force ends: outer + taper.
+  double end() const { return outer + taper; }
+  // The pair is inside the guiding range (the force may act): W < d < end().
+  bool acts(double d) const { return d > W && d < end(); }
+  // The magnitude of the attraction at distance d (N): k (d - W) inside the thesis range, the
+  // edge value k (outer - W) falling linearly to 0 over the taper, 0 outside.
+  double magnitude(double d) const {
+    if (!acts(d)) return 0;
+    if (d <= outer) return k * (d - W);
+    return k * (outer - W) * (end() - d) / taper;  // taper > 0 here, since d < outer + taper
+  }
 };
 
 // One head-tail pair as seen from the head: first rows of the head and tail segments, the closest
@@ -70,7 +84,7 @@ class HeadTailGuiding final : public ForceTerm {
   std::string name() const override;
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   bool needs_grid() const override { return true; }
-  double reach() const override { return g_.outer; }
+  double reach() const override { return g_.end(); }
  private:
   // The force on the head segment of a pair: k^g (d - W) towards the tail, zero outside the range.
   template <int D>
@@ -82,7 +96,7 @@ class HeadTailGuiding final : public ForceTerm {
 };
 
 // Which cells have their head in a head-to-tail interaction (thesis 5.3, reversal suppression;
-// D30): the head segment within d < outer of a tail segment (contact d <= W included). Used by the
+// D30): the head segment within d < end() of a tail segment (contact d <= W included). Used by the
 // reversal events through a callback, so they never see forces. Owns its broad phase.
 // A registered guiding law: its name, its case and its switch (a Boolean key); the three law files
 // (laws/head_tail_adhesion.cpp, active_following.cpp, passive_following.cpp) are instances.
