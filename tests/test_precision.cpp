@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "myxo/analysis.hpp"
 #include "myxo/init.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/precision.hpp"
@@ -104,11 +105,13 @@ TEST_CASE("precision: tiny scene, CSV columns present and finite") {
   CHECK(rows[0].at("role") == "reference");
   const char* numeric[] = {"atol_m", "seeds", "failed_seeds", "wall_s", "cpu_s", "accepted_steps", "rejected_steps",
                            "rhs_evaluations", "w4_retries", "horizon_s", "speed_over_vb_mean", "speed_over_vb_ci95",
-                           "alignment_C_mean", "alignment_C_ci95", "power_residual_rel", "power_residual_rel_max",
+                           "alignment_C_mean", "alignment_C_ci95", "clustered_fraction_mean",
+                           "clustered_fraction_ci95", "power_residual_rel", "power_residual_rel_max",
                            "power_quadrature_rel"};
   const char* against_reference[] = {"pos_err_max_um", "pos_err_rms_um", "pos_err_max_norev_um", "speed_over_vb_err",
                                      "speed_err_below_seed_spread", "alignment_C_err",
-                                     "alignment_err_below_seed_spread"};
+                                     "alignment_err_below_seed_spread", "clustered_fraction_err",
+                                     "clustered_err_below_seed_spread"};
   for (const auto& row : rows) {
     CAPTURE(row.at("integrator"));
     for (const char* c : numeric) {
@@ -134,7 +137,8 @@ TEST_CASE("precision: tiny scene, CSV columns present and finite") {
   const auto runs = read_csv(dir("precision_runs.csv"));
   CHECK(runs.size() == 6);
   for (const auto& r : runs)
-    for (const char* c : {"wall_s", "accepted_steps", "dissipated_J", "power_residual_rel", "speed_over_vb"}) {
+    for (const char* c : {"wall_s", "accepted_steps", "dissipated_J", "power_residual_rel", "speed_over_vb",
+                          "clustered_fraction"}) {
       CAPTURE(c);
       CHECK(finite_number(r.at(c)));
     }
@@ -151,6 +155,8 @@ TEST_CASE("precision: tiny scene, CSV columns present and finite") {
     CHECK(back.rows[i].reference == rep.rows[i].reference);
     CHECK(back.rows[i].wall_s == doctest::Approx(rep.rows[i].wall_s).epsilon(1e-5));
     CHECK(back.rows[i].speed_below == rep.rows[i].speed_below);
+    CHECK(back.rows[i].clustered_below == rep.rows[i].clustered_below);
+    CHECK(back.rows[i].clustered.mean == doctest::Approx(rep.rows[i].clustered.mean).epsilon(1e-8));
     CHECK(back.rows[i].power_rel == doctest::Approx(rep.rows[i].power_rel).epsilon(1e-5));
   }
   CHECK_THROWS_AS(read_precision(dir("missing")), std::runtime_error);
@@ -166,8 +172,50 @@ TEST_CASE("precision: the error of a run is measured against the reference of th
   CHECK(row.pos_err_max_um == 0);
   CHECK(row.speed_err == 0);
   CHECK(row.alignment_err == 0);
+  CHECK(row.clustered_err == 0);
   CHECK(row.accepted == rep.reference().accepted);
   CHECK(row.speed_below == -1);  // one seed of a random scene: no spread, undefined
+}
+
+TEST_CASE("precision: the clustered fraction is the time mean of thesis 4.2's over the frames") {
+  // A packed aligned start (15 um: lanes of 3 cells, 0.5 um apart): every cell touches aligned
+  // neighbours, so every cell is clustered at every frame.
+  Scenario packed = parse_scenario(R"(
+seed = 2
+threads = 1
+[reversal]
+enabled = false
+[domain]
+kind = "periodic"
+side = 15
+[init]
+kind = "aligned-packed"
+cells = 60
+[output]
+duration = 0.02
+frame_interval = 0.01
+)",
+                                   "packed.toml");
+  PrecisionOptions o = tiny_options();
+  o.integrators = {"dopri5"};
+  o.seeds = 1;
+  o.horizon = 0.02;
+  const PrecisionReport rep = run_precision(packed, o);
+  CHECK(rep.runs.at(0).clustered == 1.0);
+  // Six random cells at the demo density: the mean over the frames of find_clusters, frame by frame.
+  const Scenario s = tiny();
+  const PrecisionReport r6 = run_precision(s, o);
+  Simulation sim(s.model, initial_population(s, s.model), s.seed, 1);
+  double sum = 0;
+  int frames = 0;
+  for (int k = 0; k <= 5; ++k) {
+    sim.advance_to(k * s.output.frame_interval);
+    sim.sync_point();
+    sum += analysis::find_clusters(sim.frame(true)).clustered_fraction;
+    ++frames;
+  }
+  CHECK(r6.runs.at(0).frames == frames);
+  CHECK(r6.runs.at(0).clustered == doctest::Approx(sum / frames).epsilon(1e-12));
 }
 
 TEST_CASE("precision: bad options are refused") {

@@ -116,7 +116,7 @@ PrecisionRun run_one(const Scenario& base, uint64_t seed, const std::string& int
   std::vector<size_t> order(stops.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return stops[a] < stops[b]; });
-  double speed_sum = 0, align_sum = 0, cpu = 0;
+  double speed_sum = 0, align_sum = 0, cluster_sum = 0, cpu = 0;
   const double v_b = m.cell.v_b;
   try {
     for (size_t i : order) {
@@ -128,6 +128,7 @@ PrecisionRun run_one(const Scenario& base, uint64_t seed, const std::string& int
         const Frame f = sim.frame(true);
         speed_sum += analysis::mean_speed(f) / v_b;
         align_sum += analysis::alignment(f);
+        cluster_sum += analysis::find_clusters(f).clustered_fraction;
         ++run.frames;
       } else {
         at_horizon.r = sim.population().r;
@@ -149,6 +150,7 @@ PrecisionRun run_one(const Scenario& base, uint64_t seed, const std::string& int
   if (run.failed) return run;
   run.speed_over_vb = speed_sum / run.frames;
   run.alignment = sim.population().cells() >= 2 ? align_sum / run.frames : kNaN;  // C needs two cells
+  run.clustered = sim.population().cells() >= 2 ? cluster_sum / run.frames : kNaN;
   run.power = balance.result();
   return run;
 }
@@ -159,7 +161,7 @@ PrecisionRow aggregate(const std::vector<const PrecisionRun*>& runs, bool determ
   row.integrator = runs.front()->integrator;
   row.atol = runs.front()->atol;
   row.seeds = static_cast<int>(runs.size());
-  std::vector<double> speed, align;
+  std::vector<double> speed, align, clustered;
   double sumsq = 0;
   long particles = 0;
   int ok = 0;
@@ -181,6 +183,7 @@ PrecisionRow aggregate(const std::vector<const PrecisionRun*>& runs, bool determ
     particles += r->particles;
     speed.push_back(r->speed_over_vb);
     if (std::isfinite(r->alignment)) align.push_back(r->alignment);
+    if (std::isfinite(r->clustered)) clustered.push_back(r->clustered);
     const double rel = std::abs(r->power.relative());
     row.power_rel += rel;
     row.power_rel_max = std::max(row.power_rel_max, rel);
@@ -199,6 +202,7 @@ PrecisionRow aggregate(const std::vector<const PrecisionRun*>& runs, bool determ
   if (row.reference) row.pos_err_max_um = row.pos_err_rms_um = row.pos_err_max_norev_um = kNaN;
   row.speed = ensemble(speed, deterministic);
   row.alignment = ensemble(align, deterministic);
+  row.clustered = ensemble(clustered, deterministic);
   return row;
 }
 
@@ -209,9 +213,10 @@ void compare(PrecisionRow& row, const PrecisionRow& ref) {
   };
   err(row.speed, ref.speed, row.speed_err, row.speed_below);
   err(row.alignment, ref.alignment, row.alignment_err, row.alignment_below);
+  err(row.clustered, ref.clustered, row.clustered_err, row.clustered_below);
   if (row.reference) {
-    row.speed_err = row.alignment_err = kNaN;
-    row.speed_below = row.alignment_below = -1;
+    row.speed_err = row.alignment_err = row.clustered_err = kNaN;
+    row.speed_below = row.alignment_below = row.clustered_below = -1;
   }
 }
 

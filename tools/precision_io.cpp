@@ -31,6 +31,7 @@ void write_precision_csv(const PrecisionReport& r, const std::string& path) {
        "w4_retries,horizon_s,pos_err_max_um,pos_err_rms_um,pos_err_max_norev_um,"
        "speed_over_vb_mean,speed_over_vb_ci95,speed_over_vb_err,speed_err_below_seed_spread,"
        "alignment_C_mean,alignment_C_ci95,alignment_C_err,alignment_err_below_seed_spread,"
+       "clustered_fraction_mean,clustered_fraction_ci95,clustered_fraction_err,clustered_err_below_seed_spread,"
        "power_residual_rel,power_residual_rel_max,power_quadrature_rel,error\n";
   for (const PrecisionRow& w : r.rows) {
     o << (w.reference ? "reference" : "run") << "," << w.integrator << "," << num(w.atol) << "," << w.seeds << ","
@@ -39,7 +40,9 @@ void write_precision_csv(const PrecisionReport& r, const std::string& path) {
       << num(w.pos_err_rms_um) << "," << num(w.pos_err_max_norev_um) << "," << num(w.speed.mean, 9) << ","
       << num(w.speed.ci95) << "," << num(w.speed_err) << "," << below_text(w.speed_below) << ","
       << num(w.alignment.mean, 9) << "," << num(w.alignment.ci95) << "," << num(w.alignment_err) << ","
-      << below_text(w.alignment_below) << "," << num(w.power_rel) << "," << num(w.power_rel_max) << ","
+      << below_text(w.alignment_below) << "," << num(w.clustered.mean, 9) << "," << num(w.clustered.ci95) << ","
+      << num(w.clustered_err) << "," << below_text(w.clustered_below) << "," << num(w.power_rel) << ","
+      << num(w.power_rel_max) << ","
       << num(w.power_quad_rel) << "," << output::csv_field(w.error) << "\n";
   }
   output::write_file_atomic(path, o.str());
@@ -48,7 +51,8 @@ void write_precision_csv(const PrecisionReport& r, const std::string& path) {
 void write_precision_runs_csv(const PrecisionReport& r, const std::string& path) {
   std::ostringstream o;
   o << "role,integrator,atol_m,seed,failed,wall_s,cpu_s,accepted_steps,rejected_steps,rhs_evaluations,reversals,"
-       "w4_retries,pos_err_max_um,pos_err_rms_um,pos_err_max_norev_um,speed_over_vb,alignment_C,frames,"
+       "w4_retries,pos_err_max_um,pos_err_rms_um,pos_err_max_norev_um,speed_over_vb,alignment_C,clustered_fraction,"
+       "frames,"
        "engine_work_J,dissipated_J,energy_start_J,energy_end_J,power_residual_J,power_residual_rel,"
        "power_quadrature_rel,error\n";
   for (const PrecisionRun& w : r.runs) {
@@ -57,7 +61,7 @@ void write_precision_runs_csv(const PrecisionReport& r, const std::string& path)
       << (w.failed ? 1 : 0) << "," << num(w.wall_s) << "," << num(w.cpu_s) << "," << w.accepted << "," << w.rejected
       << "," << w.rhs << "," << w.reversals << "," << w.w4_retries << "," << num(w.pos_err_max_um) << ","
       << num(w.pos_err_rms_um) << "," << num(w.pos_err_max_norev_um) << "," << num(ok ? w.speed_over_vb : kNaN, 9)
-      << "," << num(ok ? w.alignment : kNaN, 9) << "," << w.frames << "," << num(ok ? w.power.engine_work : kNaN)
+      << "," << num(ok ? w.alignment : kNaN, 9) << "," << num(ok ? w.clustered : kNaN, 9) << "," << w.frames << "," << num(ok ? w.power.engine_work : kNaN)
       << "," << num(ok ? w.power.dissipated : kNaN) << "," << num(ok ? w.power.energy_start : kNaN) << ","
       << num(ok ? w.power.energy_end : kNaN) << "," << num(ok ? w.power.residual() : kNaN) << ","
       << num(ok ? w.power.relative() : kNaN) << "," << num(ok ? w.power.quadrature_relative() : kNaN) << ","
@@ -146,7 +150,11 @@ PrecisionReport read_precision(const std::string& dir) {
     w.alignment.ci95 = d(f[col("alignment_C_ci95")]);
     w.alignment_err = d(f[col("alignment_C_err")]);
     w.alignment_below = below(f[col("alignment_err_below_seed_spread")]);
-    w.speed.n = w.alignment.n = w.seeds - w.failed;
+    w.clustered.mean = d(f[col("clustered_fraction_mean")]);
+    w.clustered.ci95 = d(f[col("clustered_fraction_ci95")]);
+    w.clustered_err = d(f[col("clustered_fraction_err")]);
+    w.clustered_below = below(f[col("clustered_err_below_seed_spread")]);
+    w.speed.n = w.alignment.n = w.clustered.n = w.seeds - w.failed;
     w.power_rel = d(f[col("power_residual_rel")]);
     w.power_rel_max = d(f[col("power_residual_rel_max")]);
     w.power_quad_rel = d(f[col("power_quadrature_rel")]);
@@ -160,9 +168,9 @@ PrecisionReport read_precision(const std::string& dir) {
 std::string precision_table(const PrecisionReport& r) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-10s %8s %9s %8s %8s %9s %10s %10s %-12s %-12s %9s\n", "integrator", "atol_m",
-                "wall_s", "accepted", "rejected", "rhs", "pos_max_um", "pos_rms_um", "speed_err", "C_err",
-                "power_R");
+  std::snprintf(line, sizeof line, "%-10s %8s %9s %8s %8s %9s %10s %10s %-12s %-12s %-12s %9s\n", "integrator",
+                "atol_m", "wall_s", "accepted", "rejected", "rhs", "pos_max_um", "pos_rms_um", "speed_err", "C_err",
+                "cluster_err", "power_R");
   o << line;
   auto obs = [](double e, int below) {
     if (!std::isfinite(e)) return std::string("-");
@@ -174,19 +182,21 @@ std::string precision_table(const PrecisionReport& r) {
       o << line;
       continue;
     }
-    std::snprintf(line, sizeof line, "%-10s %8.1e %9.3f %8.0f %8.0f %9.0f %10.2e %10.2e %-12s %-12s %9.1e%s%s\n",
+    std::snprintf(line, sizeof line, "%-10s %8.1e %9.3f %8.0f %8.0f %9.0f %10.2e %10.2e %-12s %-12s %-12s %9.1e%s%s\n",
                   (w.reference ? "ref:" + w.integrator : w.integrator).c_str(), w.atol, w.wall_s, w.accepted,
                   w.rejected, w.rhs, w.pos_err_max_um, w.pos_err_rms_um, obs(w.speed_err, w.speed_below).c_str(),
-                  obs(w.alignment_err, w.alignment_below).c_str(), w.power_rel,
+                  obs(w.alignment_err, w.alignment_below).c_str(), obs(w.clustered_err, w.clustered_below).c_str(),
+                  w.power_rel,
                   w.failed ? (" (" + std::to_string(w.failed) + " seeds failed)").c_str() : "",
                   w.w4_retries > 0 ? (" [" + num(w.w4_retries, 3) + " W/4 retries]").c_str() : "");
     o << line;
   }
   std::snprintf(line, sizeof line,
-                "reference means over %zu seed%s: speed/v_b = %.5f +- %.2g, C = %.4f +- %.2g (95%%); '(<sd)': error "
-                "within that spread\n",
+                "reference means over %zu seed%s: speed/v_b = %.5f +- %.2g, C = %.4f +- %.2g, clustered fraction = "
+                "%.4f +- %.2g (95%%); '(<sd)': error within that spread\n",
                 r.seeds.size(), r.seeds.size() == 1 ? "" : "s", r.reference().speed.mean, r.reference().speed.ci95,
-                r.reference().alignment.mean, r.reference().alignment.ci95);
+                r.reference().alignment.mean, r.reference().alignment.ci95, r.reference().clustered.mean,
+                r.reference().clustered.ci95);
   o << line;
   return o.str();
 }

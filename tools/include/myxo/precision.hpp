@@ -5,7 +5,8 @@
 //  (a) particle positions at a short horizon against the reference with the same seed: max and
 //      RMS over particles (um, minimum image in a periodic box);
 //  (b) population observables over the whole run: the time means (over the scenario's frames,
-//      t = 0 included) of the mean speed / v_b and of the global alignment C (sim/analysis),
+//      t = 0 included) of the mean speed / v_b, of the global alignment C and of the clustered
+//      fraction (cells in clusters of >= 2, thesis 4.2's definition; sim/analysis),
 //      as ensemble means over the seeds with a 95% Student-t interval of the mean; the error is
 //      |mean - reference mean|, flagged when it is at most the reference's interval;
 //  (c) the overdamped power balance residual |R| / integral P_dissipated (myxo/power_balance.hpp),
@@ -47,7 +48,7 @@ struct PrecisionRun {
   double pos_err_sumsq_um2 = 0;  // sum over particles of the squared error
   int particles = 0;
   // (b) time means over the frames
-  double speed_over_vb = 0, alignment = 0;
+  double speed_over_vb = 0, alignment = 0, clustered = 0;
   int frames = 0;
   // (c)
   PowerBalanceResult power;
@@ -71,9 +72,9 @@ struct PrecisionRow {
   double pos_err_max_um = 0;        // max over particles and seeds
   double pos_err_rms_um = 0;        // RMS over particles of all seeds
   double pos_err_max_norev_um = 0;  // max over cells that reversed before the horizon in neither run
-  EnsembleStat speed, alignment;
-  double speed_err = 0, alignment_err = 0;  // |mean - reference mean|
-  int speed_below = -1, alignment_below = -1;  // error <= reference ci95: 1 / 0, -1 undefined
+  EnsembleStat speed, alignment, clustered;
+  double speed_err = 0, alignment_err = 0, clustered_err = 0;  // |mean - reference mean|
+  int speed_below = -1, alignment_below = -1, clustered_below = -1;  // error <= reference ci95: 1 / 0, -1 undefined
   double power_rel = 0;       // mean over seeds of |R| / integral P_diss
   double power_rel_max = 0;   // max over seeds
   double power_quad_rel = 0;  // max over seeds of |R(cubic) - R(trapezoid)| / integral P_diss
