@@ -1,6 +1,7 @@
 // Analysis measures on hand-built frames: alignment C (thesis 2.2), orientation autocorrelation
 // C^a and its decay time (2.2), speed from displacements across the periodic wrap (4.2), and the
-// two-cell collision measures C_t2, pair C and the effective-collision filter (2.3, 3.2).
+// two-cell collision measures C_t2, pair C and the effective-collision filter (2.3, 3.2), and the
+// milling order of rotating aggregates (5.3, D77).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -228,4 +229,73 @@ TEST_CASE("two-cell collision: C_t2 = 1 when nothing collides; a turn makes it e
   add_cell(e, v * T, 0, d4);
   add_cell(e, 50 * um, 50 * um, 2.0 - d4);
   CHECK_FALSE(effective_collision(a, e));
+}
+
+namespace {
+
+// 12 straight cells tangent to a circle of radius 10 um about (cx, cy), heading anticlockwise, and
+// 3 loose cells far off; velocities: a rigid rotation at omega about the centre (rotate = true) or
+// a translation, for every particle. Periodic frames keep each cell whole with particle 0 in
+// [0, box), as the writer does.
+Frame ring(double cx, double cy, bool rotate, double box = 0) {
+  Frame f = empty_frame(10);
+  const double R = 10 * um, omega = 0.01;
+  for (int c = 0; c < 12; ++c) {
+    const double phi = 2 * kPi * c / 12;
+    add_cell(f, cx + R * std::cos(phi), cy + R * std::sin(phi), phi + kPi / 2);
+  }
+  for (int c = 0; c < 3; ++c) add_cell(f, cx + 30 * um + c * um, cy, 0.0);
+  const int P = f.particles();
+  for (int p = 0; p < P; ++p) {
+    const double x = f.position[2 * p] - cx, y = f.position[2 * p + 1] - cy;
+    f.velocity.push_back(rotate ? -omega * y : 1e-7);
+    f.velocity.push_back(rotate ? omega * x : 0.5e-7);
+  }
+  if (box > 0) {
+    f.periodic = true;
+    f.box[0] = f.box[1] = box;
+    for (int c = 0; c < f.cells(); ++c) {
+      const double sx = box * std::floor(f.position[2 * c * 10] / box), sy = box * std::floor(f.position[2 * c * 10 + 1] / box);
+      for (int i = 0; i < 10; ++i) {
+        f.position[2 * (c * 10 + i)] -= sx;
+        f.position[2 * (c * 10 + i) + 1] -= sy;
+      }
+    }
+  }
+  return f;
+}
+
+// The ring's 12 cells as cluster 0, the loose cells single: clusters by hand, not find_clusters.
+Clusters ring_clusters() {
+  Clusters cl;
+  cl.label.assign(15, -1);
+  for (int c = 0; c < 12; ++c) cl.label[c] = 0;
+  cl.size = {12};
+  cl.count = 1;
+  return cl;
+}
+
+}  // namespace
+
+TEST_CASE("milling order: 1 for a rigidly turning ring, 0 for a translated one, across the periodic wrap (D77)") {
+  const Clusters cl = ring_clusters();
+  CHECK(milling_order(ring(50 * um, 50 * um, true), cl).at(0) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(milling_order(ring(50 * um, 50 * um, false), cl).at(0) == doctest::Approx(0.0).scale(1).epsilon(1e-9));
+  // The ring centred 1 um from a corner of a 100 um box: wrapped cells, the same order.
+  const Frame wrapped = ring(1 * um, 1 * um, true, 100 * um);
+  CHECK(milling_order(wrapped, cl).at(0) == doctest::Approx(1.0).epsilon(1e-9));
+  Frame open = wrapped;  // the same wrapped numbers read without the periodic image: not a ring
+  open.periodic = false;
+  CHECK(milling_order(open, cl).at(0) < 0.9);  // 0.82: the split ring is not turning about one centre
+  // Rotating aggregates: at least 10 cells and order 0.5 (the defaults).
+  const Rotation r = find_rotating(ring(50 * um, 50 * um, true), cl);
+  CHECK(r.aggregates == 1);
+  CHECK(r.rotating_fraction == doctest::Approx(12.0 / 15));
+  CHECK(find_rotating(ring(50 * um, 50 * um, false), cl).aggregates == 0);
+  RotationOptions big;
+  big.min_cells = 13;
+  CHECK(find_rotating(ring(50 * um, 50 * um, true), cl, big).aggregates == 0);
+  Frame still = ring(50 * um, 50 * um, true);
+  still.velocity.clear();
+  CHECK_THROWS_AS(milling_order(still, cl), std::invalid_argument);
 }

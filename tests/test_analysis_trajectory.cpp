@@ -111,7 +111,9 @@ TEST_CASE("analyze_trajectory: means, skip of the first 20 min, CSV, JSON and PN
 
   const auto ts = lines(opt.out_dir + "/timeseries.csv");
   REQUIRE(ts.size() == 82);
-  CHECK(ts[0] == "time_min,alignment,mean_speed_over_vb,max_cluster_size,max_cluster_fraction,clusters,clustered_fraction");
+  CHECK(ts[0] == "time_min,alignment,mean_speed_over_vb,max_cluster_size,max_cluster_fraction,clusters,clustered_fraction,"
+                 "rotating_aggregates,rotating_fraction");
+  CHECK(s.rotation_frames == 0);  // the file has no velocities: no milling order (D77)
   CHECK(ts[1].rfind("20,", 0) == 0);
   const auto ac = lines(opt.out_dir + "/autocorrelation.csv");
   REQUIRE(ac.size() == 82);

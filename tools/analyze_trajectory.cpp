@@ -33,6 +33,7 @@ const char* name(Orientation o) { return o == Orientation::PoleToPole ? "pole_to
 
 struct Row {
   double time_min, alignment, speed_over_vb, max_cluster_size, max_cluster_fraction, clusters, clustered_fraction;
+  double rotating_aggregates, rotating_fraction;  // D77; NaN without clusters or velocities
 };
 
 }  // namespace
@@ -92,7 +93,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
   std::vector<Row> rows;
   Frame prev, first_analysed, last_analysed;
   bool have_prev = false;
-  double sum_C = 0, sum_v = 0, sum_max = 0, sum_maxf = 0, sum_n = 0, sum_cf = 0;
+  double sum_C = 0, sum_v = 0, sum_max = 0, sum_maxf = 0, sum_n = 0, sum_cf = 0, sum_rot = 0;
   for (int k = 0; k < s.frames_total; ++k) {
     Frame f = r.read(k);
     const bool analysed = f.time >= t_start - eps;
@@ -138,6 +139,16 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
       } else {
         row.max_cluster_size = row.max_cluster_fraction = row.clusters = row.clustered_fraction = kNaN;
       }
+      row.rotating_aggregates = row.rotating_fraction = kNaN;
+      if (opt.clusters && f.velocity.size() == f.position.size() && !f.velocity.empty()) {
+        const Rotation rot = find_rotating(f, cl);
+        row.rotating_aggregates = rot.aggregates;
+        row.rotating_fraction = rot.rotating_fraction;
+        sum_rot += rot.rotating_fraction;
+        ++s.rotation_frames;
+        s.final_rotating_aggregates = rot.aggregates;
+        s.final_rotating_fraction = rot.rotating_fraction;
+      }
       if (acorr_ok) {
         try {
           if (!acorr) {
@@ -171,6 +182,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
     s.mean_max_cluster_fraction = sum_maxf / n;
     s.mean_clusters = sum_n / n;
     s.mean_clustered_fraction = sum_cf / n;
+    if (s.rotation_frames > 0) s.mean_rotating_fraction = sum_rot / s.rotation_frames;
     s.stability = stab.result();
     const double dt = s.frames_analysed > 1 ? (s.t_last_s - s.t_first_s) / (s.frames_analysed - 1) : 0.0;
     s.stability_minutes = units::to_min(s.stability.mean_residence_frames * dt);
@@ -193,11 +205,12 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
   const std::string ts = (dir / "timeseries.csv").string();
   {
     std::ostringstream o;
-    o << "time_min,alignment,mean_speed_over_vb,max_cluster_size,max_cluster_fraction,clusters,clustered_fraction\n";
+    o << "time_min,alignment,mean_speed_over_vb,max_cluster_size,max_cluster_fraction,clusters,clustered_fraction,"
+         "rotating_aggregates,rotating_fraction\n";
     for (const Row& w : rows)
       o << num(w.time_min) << ',' << num(w.alignment) << ',' << num(w.speed_over_vb) << ','
         << num(w.max_cluster_size) << ',' << num(w.max_cluster_fraction) << ',' << num(w.clusters) << ','
-        << num(w.clustered_fraction) << '\n';
+        << num(w.clustered_fraction) << ',' << num(w.rotating_aggregates) << ',' << num(w.rotating_fraction) << '\n';
     output::write_file_atomic(ts, o.str());
   }
   const std::string acs = (dir / "autocorrelation.csv").string();
@@ -235,6 +248,12 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
                               {"mean_residence_min", s.stability_minutes},
                               {"cells_ever_clustered", s.stability.cells_ever_clustered},
                               {"residences", s.stability.residences}};
+    if (s.rotation_frames > 0)
+      j["rotating_aggregates"] = {{"min_cells", RotationOptions{}.min_cells},
+                                  {"min_milling_order", RotationOptions{}.min_order},
+                                  {"mean_rotating_fraction", s.mean_rotating_fraction},
+                                  {"final_aggregates", s.final_rotating_aggregates},
+                                  {"final_rotating_fraction", s.final_rotating_fraction}};
   }
   j["autocorrelation"] = {{"done", s.autocorrelation_done},
                           {"note", s.autocorrelation_note},
@@ -256,6 +275,8 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
       plot_csv(ts, 5, "time (min)", "max cluster size / cells", (dir / "max_cluster_fraction.png").string());
       plot_csv(ts, 6, "time (min)", "clusters", (dir / "clusters.png").string());
       plot_csv(ts, 7, "time (min)", "fraction of cells in clusters", (dir / "clustered_fraction.png").string());
+      if (s.rotation_frames > 0)
+        plot_csv(ts, 9, "time (min)", "fraction of cells in rotating aggregates", (dir / "rotating_fraction.png").string());
     }
     if (s.autocorrelation_done)
       plot_csv(acs, 2, "lag (min)", "orientation autocorrelation C^a", (dir / "autocorrelation.png").string());

@@ -34,6 +34,10 @@ struct AnalyzeSummary {
   double mean_max_cluster_fraction = 0;        // / cells (thesis 4.2 "clustering")
   double mean_clusters = 0;
   double mean_clustered_fraction = 0;
+  int rotation_frames = 0;                     // analysed frames with velocities (D77)
+  double mean_rotating_fraction = 0;           // cells in rotating aggregates / cells, mean
+  int final_rotating_aggregates = 0;           // at the last analysed frame with velocities
+  double final_rotating_fraction = 0;
   Stability stability;                         // over the analysed frames
   double stability_minutes = 0;                // mean residence in minutes
   bool autocorrelation_done = false;

@@ -108,6 +108,25 @@ Clusters find_clusters_brute_force(const Frame& f, const ClusterOptions& opt = {
 // Minimum distance between 2D segments [p0,p1] and [q0,q1] (no periodicity).
 double segment_distance(const double p0[2], const double p1[2], const double q0[2], const double q1[2]);
 
+// ---- rotation.cpp: rotating aggregates (thesis 5.3; docs/MODEL.md D77) ---------------------
+
+// The milling order of each cluster (indexed by label): |sum_i (r_i - R) x v_i| / sum_i |r_i - R|
+// |v_i| over its particles in the substrate plane, R their centroid (periodic frames: each
+// particle by the minimum image next to the cluster's first particle, so a cluster must span less
+// than half the box). 1 for a rigid rotation about R, 0 for a translation. Needs Frame::velocity
+// (std::invalid_argument otherwise).
+std::vector<double> milling_order(const Frame& f, const Clusters& cl);
+
+struct RotationOptions {
+  int min_cells = 10;       // an aggregate holds at least this many cells
+  double min_order = 0.5;   // and turns: milling order at least this
+};
+struct Rotation {
+  int aggregates = 0;            // clusters with >= min_cells cells and milling order >= min_order
+  double rotating_fraction = 0;  // cells in them / cells
+};
+Rotation find_rotating(const Frame& f, const Clusters& cl, const RotationOptions& opt = {});
+
 // ---- tracking.cpp: cluster tracking and stability (thesis 4.2 "cluster stability") ----------
 
 // Feed frames in time order. A cluster of the new frame inherits the tracked id of the previous
