@@ -30,6 +30,9 @@ AnalysisChoice analysis_choice(int chapter, int cells, double duration_min) {
     a.skip_min = duration_min > 60 ? 60 : 0;
     a.plot = "max_cluster_fraction.png";
     a.measure = "clustering (largest cluster / cells) over time";
+  } else if (chapter == 5 && cells > 1) {  // thesis 5.3: rotating aggregates (D71, D77)
+    a.plot = "rotating_fraction.png";
+    a.measure = "fraction of cells in rotating aggregates over time";
   } else if (cells == 1) {  // thesis 2.3: a single cell glides or flails: its speed
     a.plot = "mean_speed_over_vb.png";
     a.measure = "speed / v_b over time";
