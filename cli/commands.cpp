@@ -259,6 +259,9 @@ int cmd_analyze(const std::string& trajectory, const std::string& out_dir, doubl
               "mean max cluster size = %.1f\n",
               trajectory.c_str(), a.frames_analysed, a.frames_total, units::to_min(a.t_first_s), a.mean_alignment,
               a.mean_speed_over_vb, a.mean_max_cluster_size);
+  if (a.rotation_frames > 0)
+    std::printf("rotating aggregates (D77): %d at the last frame holding %.3f of the cells; mean fraction %.3f\n",
+                a.final_rotating_aggregates, a.final_rotating_fraction, a.mean_rotating_fraction);
   const FlailingPaths fp = flailing_paths(trajectory, o.skip_s);  // thesis Fig 2.A.1
   if (fp.intervals > 0) {
     std::printf("flailing (thesis 2.A.1): leading particle s_l = %.4g um, trailing s_t = %.4g um, s_t/s_l = %.4f "

@@ -237,20 +237,12 @@ namespace {
 // 3 loose cells far off; velocities: a rigid rotation at omega about the centre (rotate = true) or
 // a translation, for every particle. Periodic frames keep each cell whole with particle 0 in
 // [0, box), as the writer does.
-Frame ring(double cx, double cy, bool rotate, double box = 0) {
+Frame ring(double cx, double cy, bool rotate, double box = 0, double drift = 0) {
   Frame f = empty_frame(10);
-  const double R = 10 * um, omega = 0.01;
-  for (int c = 0; c < 12; ++c) {
-    const double phi = 2 * kPi * c / 12;
-    add_cell(f, cx + R * std::cos(phi), cy + R * std::sin(phi), phi + kPi / 2);
-  }
-  for (int c = 0; c < 3; ++c) add_cell(f, cx + 30 * um + c * um, cy, 0.0);
-  const int P = f.particles();
-  for (int p = 0; p < P; ++p) {
-    const double x = f.position[2 * p] - cx, y = f.position[2 * p + 1] - cy;
-    f.velocity.push_back(rotate ? -omega * y : 1e-7);
-    f.velocity.push_back(rotate ? omega * x : 0.5e-7);
-  }
+  if (rotate)
+    myxo::test::add_turning_ring(f, 12, 10 * um, cx, cy, 3, 0.01, drift, 0);
+  else
+    myxo::test::add_turning_ring(f, 12, 10 * um, cx, cy, 3, 0.0, 1e-7, 0.5e-7);
   if (box > 0) {
     f.periodic = true;
     f.box[0] = f.box[1] = box;
@@ -295,6 +287,19 @@ TEST_CASE("milling order: 1 for a rigidly turning ring, 0 for a translated one, 
   RotationOptions big;
   big.min_cells = 13;
   CHECK(find_rotating(ring(50 * um, 50 * um, true), cl, big).aggregates == 0);
+  big.min_cells = 12;
+  CHECK(find_rotating(ring(50 * um, 50 * um, true), cl, big).aggregates == 1);
+  // A turning ring that also drifts at twice its rim speed (0.1 um/s): the order falls between
+  // the two, and the 0.5 threshold decides.
+  const Frame drifting = ring(50 * um, 50 * um, true, 0, 2e-7);
+  const double order = milling_order(drifting, cl).at(0);
+  CHECK(order > 0.2);
+  CHECK(order < 0.8);
+  RotationOptions at;
+  at.min_order = order - 1e-9;
+  CHECK(find_rotating(drifting, cl, at).aggregates == 1);
+  at.min_order = order + 1e-9;
+  CHECK(find_rotating(drifting, cl, at).aggregates == 0);
   Frame still = ring(50 * um, 50 * um, true);
   still.velocity.clear();
   CHECK_THROWS_AS(milling_order(still, cl), std::invalid_argument);

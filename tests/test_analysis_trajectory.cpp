@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -164,4 +165,53 @@ TEST_CASE("analyze_trajectory: clear errors for a missing gnuplot and an empty w
   CHECK_NOTHROW(analyze_trajectory(h5, p));
   CHECK(fs::exists(tmp("plots/timeseries.csv")));
   CHECK_FALSE(fs::exists(tmp("plots/alignment.png")));
+}
+
+TEST_CASE("analyze_trajectory: a turning ring of 24 cells is one rotating aggregate; its rows, JSON and plot (D77)") {
+  Scratch tmp;
+  TrajectoryMeta m;
+  m.cells = 27;
+  m.N = 10;
+  m.periodic = true;
+  m.box[0] = m.box[1] = 100 * um;
+  m.width = 0.5 * um;
+  const std::string h5 = tmp("ring.h5");
+  {
+    TrajectoryWriter w(h5, m);
+    for (int k = 0; k <= 2; ++k) {
+      Frame f;
+      f.time = 60.0 * k;
+      f.N = m.N;
+      f.periodic = true;
+      f.box[0] = f.box[1] = m.box[0];
+      f.width = m.width;
+      // Radius 16 um: 24 cells of 4.5 um on chords of 4.18 um, each one's tail 0.55 um beside the
+      // next one's head (< W + W/4) and turned 15 degrees (< 30), so thesis 4.2's clusters join
+      // the whole ring; 3 loose cells.
+      myxo::test::add_turning_ring(f, 24, 16 * um, 50 * um, 50 * um, 3, v_b / (16 * um));
+      w.write(f, k);
+    }
+    w.close();
+  }
+  AnalyzeOptions opt;
+  opt.out_dir = tmp("ring");
+  const AnalyzeSummary s = analyze_trajectory(h5, opt);
+  CHECK(s.rotation_frames == 3);
+  CHECK(s.final_rotating_aggregates == 1);
+  CHECK(s.final_rotating_fraction == doctest::Approx(24.0 / 27));
+  CHECK(s.mean_rotating_fraction == doctest::Approx(24.0 / 27));
+  const auto ts = lines(opt.out_dir + "/timeseries.csv");
+  REQUIRE(ts.size() == 4);
+  std::vector<std::string> row;
+  std::stringstream ss(ts[1]);
+  for (std::string c; std::getline(ss, c, ',');) row.push_back(c);
+  REQUIRE(row.size() == 9);
+  CHECK(row[7] == "1");                                              // rotating_aggregates
+  CHECK(std::stod(row[8]) == doctest::Approx(24.0 / 27).epsilon(1e-9));  // rotating_fraction
+  std::ifstream js(opt.out_dir + "/analysis.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  CHECK(j["rotating_aggregates"]["final_aggregates"] == 1);
+  CHECK(j["rotating_aggregates"]["min_cells"] == 10);
+  CHECK(j["rotating_aggregates"]["mean_rotating_fraction"].get<double>() == doctest::Approx(24.0 / 27));
+  CHECK(is_png(opt.out_dir + "/rotating_fraction.png"));
 }

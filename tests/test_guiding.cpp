@@ -16,6 +16,8 @@ using myxo::test::follower_and_leader;
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // The same, with the leader moved sideways so that its tail particle lies at distance W + gap from
 // the follower's head in the direction `angle` (rad) from the x axis: the pull has a normal part.
 Population beside(const CellParams& c, double gap, double angle) {
@@ -253,7 +255,6 @@ TEST_CASE("guiding.taper: the edge value falls linearly to zero beyond W + d_g; 
     ModelParams tapered = m;
     tapered.law_values["guiding.taper"] = taper;
     const ModelParams off = unguided(m);
-    const int N = m.cell.N;
     // The pull on the follower's head (row 0, +x) at a gap: thesis law, tapered law.
     auto pull = [&](const ModelParams& mm, double gap) {
       const Population p = follower_and_leader(m.cell, gap);
@@ -284,7 +285,21 @@ TEST_CASE("guiding.taper: the edge value falls linearly to zero beyond W + d_g; 
     HeadEngagement(gt).engaged(p, held);
     CHECK(held[0] == 1);
     CHECK(held[1] == 0);
-    (void)N;
+    // An oblique pair (the leader's tail 60 degrees off the follower's axis): the whole force on
+    // the head, steering part included, scales by (1 - x / taper) beyond the edge.
+    auto head_force = [&](double gap) {
+      const Population q = beside(m.cell, gap, kPi / 3);
+      const Positions F = forces(tapered, q) - forces(off, q);
+      return Eigen::Vector2d(F.row(0).transpose() + F.row(1).transpose());
+    };
+    const Eigen::Vector2d edge = head_force(d_g * (1 - 1e-12));
+    CHECK(std::abs(edge.y()) > 0.5 * F_max);  // a normal (steering) part, in all three cases
+    for (double x : {0.25, 0.5}) {
+      CAPTURE(x);
+      const Eigen::Vector2d f = head_force(d_g + x * taper);
+      CHECK(f.x() == doctest::Approx((1 - x) * edge.x()).epsilon(1e-6));
+      CHECK(f.y() == doctest::Approx((1 - x) * edge.y()).epsilon(1e-6));
+    }
   }
 }
 

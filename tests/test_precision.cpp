@@ -160,6 +160,25 @@ TEST_CASE("precision: tiny scene, CSV columns present and finite") {
     CHECK(back.rows[i].power_rel == doctest::Approx(rep.rows[i].power_rel).epsilon(1e-5));
   }
   CHECK_THROWS_AS(read_precision(dir("missing")), std::runtime_error);
+  // A precision.csv from before the clustered fraction (its four columns removed) still replots.
+  {
+    std::ifstream in(dir("precision.csv"));
+    std::ostringstream old;
+    for (std::string line; std::getline(in, line);) {
+      std::vector<std::string> f = split(line);
+      f.erase(f.begin() + 23, f.begin() + 27);  // clustered_fraction_mean .. clustered_err_below_seed_spread
+      for (size_t i = 0; i < f.size(); ++i) old << (i ? "," : "") << f[i];
+      old << "\n";
+    }
+    fs::create_directories(dir("old"));
+    std::ofstream(dir("old/precision.csv")) << old.str();
+    fs::copy_file(dir("precision.json"), dir("old/precision.json"));
+  }
+  REQUIRE(read_csv(dir("old/precision.csv")).at(0).count("clustered_fraction_mean") == 0);
+  const PrecisionReport older = read_precision(dir("old"));
+  REQUIRE(older.rows.size() == rep.rows.size());
+  CHECK(std::isnan(older.rows[1].clustered.mean));
+  CHECK(older.rows[1].speed_err == doctest::Approx(rep.rows[1].speed_err).epsilon(1e-5));
 }
 
 TEST_CASE("precision: the error of a run is measured against the reference of the same seed") {
@@ -214,6 +233,7 @@ frame_interval = 0.01
     sum += analysis::find_clusters(sim.frame(true)).clustered_fraction;
     ++frames;
   }
+  REQUIRE(sum > 0);  // some cell is clustered at some frame: the comparison below can fail
   CHECK(r6.runs.at(0).frames == frames);
   CHECK(r6.runs.at(0).clustered == doctest::Approx(sum / frames).epsilon(1e-12));
 }

@@ -186,6 +186,10 @@ std::vector<GalleryEntry> gallery_entries(const std::string& dir) {
     const auto ac = produce_detail::analysis_choice(e.chapter, row != rows.end() && row->cells > 0 ? row->cells : cells, e.duration_min);
     e.plot = name + "/analysis/" + ac.plot;
     e.plot_measure = ac.measure;
+    if (e.produced && !fs::exists(fs::path(dir) / e.plot)) {  // e.g. a trajectory without velocities: no rotation plot
+      e.plot = name + "/analysis/alignment.png";
+      e.plot_measure = "alignment C over time";
+    }
     e.changed = changed_keys(fs::path(dir) / name / "scenario.toml", shipped);
     out.push_back(e);
   }

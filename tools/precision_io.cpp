@@ -150,10 +150,12 @@ PrecisionReport read_precision(const std::string& dir) {
     w.alignment.ci95 = d(f[col("alignment_C_ci95")]);
     w.alignment_err = d(f[col("alignment_C_err")]);
     w.alignment_below = below(f[col("alignment_err_below_seed_spread")]);
-    w.clustered.mean = d(f[col("clustered_fraction_mean")]);
-    w.clustered.ci95 = d(f[col("clustered_fraction_ci95")]);
-    w.clustered_err = d(f[col("clustered_fraction_err")]);
-    w.clustered_below = below(f[col("clustered_err_below_seed_spread")]);
+    // The clustered fraction came later: a precision.csv written before it replots without it.
+    const bool has_clusters = std::find(head.begin(), head.end(), "clustered_fraction_mean") != head.end();
+    w.clustered.mean = has_clusters ? d(f[col("clustered_fraction_mean")]) : kNaN;
+    w.clustered.ci95 = has_clusters ? d(f[col("clustered_fraction_ci95")]) : kNaN;
+    w.clustered_err = has_clusters ? d(f[col("clustered_fraction_err")]) : kNaN;
+    w.clustered_below = has_clusters ? below(f[col("clustered_err_below_seed_spread")]) : -1;
     w.speed.n = w.alignment.n = w.clustered.n = w.seeds - w.failed;
     w.power_rel = d(f[col("power_residual_rel")]);
     w.power_rel_max = d(f[col("power_residual_rel_max")]);

@@ -145,7 +145,7 @@ bool produce_one(const ProduceOptions& o, ProduceRow& r, Shared& sh, size_t inde
   const std::vector<Step> steps = {
       {"render", movie, {exe, "render", traj.string(), "--out", part}},
       {"poster", poster, {exe, "render", traj.string(), "--frame", output::number(last_min, 17), "--out", poster.string()}},
-      {"analyze", analysis / "analysis.json",
+      {"analyze", analysis / ac.plot,  // the chapter's plot: an analysis from before that plot existed is redone
        {exe, "analyze", traj.string(), "--out", analysis.string(), "--skip", output::number(ac.skip_min, 17),
         "--orientation", ac.orientation}}};
   bool redone = simulate;

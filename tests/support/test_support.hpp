@@ -30,6 +30,25 @@ inline void add_cell(Frame& f, double x0, double y0, double angle, int8_t k = +1
   f.direction.push_back(k);
 }
 
+// `cells` straight cells of f.N particles tangent to a circle of radius R about (cx, cy), heading
+// anticlockwise, then `loose` cells 30 um to the right; every particle's velocity is a rigid
+// rotation at omega (1/s) about the centre plus the translation (vx, vy) (m/s). Rotation tests.
+inline void add_turning_ring(Frame& f, int cells, double R, double cx, double cy, int loose, double omega, double vx = 0,
+                             double vy = 0) {
+  const double pi = 3.14159265358979323846;
+  const size_t first = f.position.size();
+  for (int c = 0; c < cells; ++c) {
+    const double phi = 2 * pi * c / cells;
+    add_cell(f, cx + R * std::cos(phi), cy + R * std::sin(phi), phi + pi / 2);
+  }
+  for (int c = 0; c < loose; ++c) add_cell(f, cx + 30e-6 + c * 1e-6, cy, 0.0);
+  for (size_t p = first; p < f.position.size(); p += 2) {
+    const double x = f.position[p] - cx, y = f.position[p + 1] - cy;
+    f.velocity.push_back(-omega * y + vx);
+    f.velocity.push_back(omega * x + vy);
+  }
+}
+
 // The largest distance between the same particle in two 2D states, minimum image in a periodic
 // box of side `box` (0: open plane).
 inline double max_distance(const Positions& a, const Positions& b, double box) {
