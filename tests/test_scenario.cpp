@@ -85,6 +85,20 @@ TEST_CASE("scenario: every shipped scenario parses and validates") {
   for (int i = 1; i <= 10; ++i) CHECK(names.count("movie-2." + std::to_string(i)) == 1);
 }
 
+TEST_CASE("scenario: every shipped packed aligned start is jittered (MODEL.md D75)") {
+  // Without it the lanes are exactly symmetric: straight cells of any bending stiffness run the
+  // same trajectory (Movies 5.20 and 5.23 were 2.6e-22 m apart after 15 s).
+  int packed = 0;
+  for (const fs::path& p : shipped_files()) {
+    const Scenario s = load_scenario(p.string());
+    if (s.init.kind != InitKind::AlignedPacked) continue;
+    CAPTURE(p.string());
+    ++packed;
+    CHECK(s.init.jitter > 0);
+  }
+  CHECK(packed == 15);  // 2.9, 2.10, 4.1-4.5, 5.20-5.27
+}
+
 TEST_CASE("scenario: shipped movies carry the thesis parameters (MOVIES.md)") {
   auto load = [](const std::string& n) { return load_scenario(shipped_dir() + "/" + n + ".toml"); };
   struct Row {
