@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "myxo/analysis.hpp"
 #include "myxo/init.hpp"
 #include "myxo/laws/guiding.hpp"
 #include "myxo/segment.hpp"
@@ -237,4 +238,30 @@ TEST_CASE("init.kind = spiral: one aggregate, no two cells closer than W, every 
       CHECK((p.r.row(c * N + i + 1) - p.r.row(c * N + i)).norm() == doctest::Approx(s.model.cell.l0()).epsilon(1e-3));
   // A spiral that does not fit its box is refused.
   CHECK_THROWS_AS(init::spiral(s.model.cell, 500, 30e-6), std::runtime_error);
+}
+
+TEST_CASE("rotating aggregates (D77): the 500-cell spiral turning rigidly is one aggregate; gliding straight it is none") {
+  const Scenario s = load_scenario(movie_path("5.17"));
+  const Population p = initial_population(s, s.model);
+  const double box = s.model.domain.side, omega = 1e-3;  // 1/s
+  Frame f;
+  f.N = p.N;
+  f.width = s.model.cell.W;
+  f.periodic = true;
+  f.box[0] = f.box[1] = box;
+  for (Eigen::Index i = 0; i < p.r.rows(); ++i) {
+    const double x = p.r(i, 0), y = p.r(i, 1);
+    f.position.insert(f.position.end(), {x, y});
+    f.velocity.insert(f.velocity.end(), {-omega * (y - box / 2), omega * (x - box / 2)});
+  }
+  for (int c = 0; c < p.cells(); ++c) f.direction.push_back(p.ke[c]);
+  const analysis::Rotation rot = analysis::find_rotating(f);
+  CHECK(rot.aggregates == 1);
+  CHECK(rot.rotating_fraction == 1.0);
+  for (size_t k = 0; k < f.velocity.size(); k += 2) {  // the same cells all gliding +x
+    f.velocity[k] = s.model.cell.v_b;
+    f.velocity[k + 1] = 0;
+  }
+  CHECK(analysis::find_rotating(f).aggregates == 0);
+  CHECK(analysis::milling_order(f, analysis::find_clusters(f, analysis::RotationOptions{}.contact)).at(0) < 1e-9);
 }

@@ -141,7 +141,7 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
       }
       row.rotating_aggregates = row.rotating_fraction = kNaN;
       if (opt.clusters && f.velocity.size() == f.position.size() && !f.velocity.empty()) {
-        const Rotation rot = find_rotating(f, cl);
+        const Rotation rot = find_rotating(f);  // touching cells, any orientation (D77)
         row.rotating_aggregates = rot.aggregates;
         row.rotating_fraction = rot.rotating_fraction;
         sum_rot += rot.rotating_fraction;

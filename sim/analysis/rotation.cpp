@@ -76,4 +76,8 @@ Rotation find_rotating(const Frame& f, const Clusters& cl, const RotationOptions
   return r;
 }
 
+Rotation find_rotating(const Frame& f, const RotationOptions& opt) {
+  return find_rotating(f, find_clusters(f, opt.contact), opt);
+}
+
 }  // namespace myxo::analysis

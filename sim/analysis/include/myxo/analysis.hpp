@@ -120,12 +120,18 @@ std::vector<double> milling_order(const Frame& f, const Clusters& cl);
 struct RotationOptions {
   int min_cells = 10;       // an aggregate holds at least this many cells
   double min_order = 0.5;   // and turns: milling order at least this
+  // What joins cells into one aggregate: touching (thesis 4.2's gap W/4) whatever their
+  // orientation, since the bent cells of a spiral differ by more than 4.2's 30 degrees.
+  ClusterOptions contact{Orientation::LeadingSegment, -1, 3.14159265358979323846};
 };
 struct Rotation {
   int aggregates = 0;            // clusters with >= min_cells cells and milling order >= min_order
   double rotating_fraction = 0;  // cells in them / cells
 };
+// Of the given clusters (min_cells, min_order of opt; opt.contact unused).
 Rotation find_rotating(const Frame& f, const Clusters& cl, const RotationOptions& opt = {});
+// Of the frame's touching cells (find_clusters with opt.contact).
+Rotation find_rotating(const Frame& f, const RotationOptions& opt = {});
 
 // ---- tracking.cpp: cluster tracking and stability (thesis 4.2 "cluster stability") ----------
 
