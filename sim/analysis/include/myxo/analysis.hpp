@@ -121,7 +121,8 @@ struct RotationOptions {
   int min_cells = 10;       // an aggregate holds at least this many cells
   double min_order = 0.5;   // and turns: milling order at least this
   // What joins cells into one aggregate: touching (thesis 4.2's gap W/4) whatever their
-  // orientation, since the bent cells of a spiral differ by more than 4.2's 30 degrees.
+  // orientation, since the trapped and bent cells of a real aggregate break 4.2's chain of
+  // neighbours within 30 degrees (D77).
   ClusterOptions contact{Orientation::LeadingSegment, -1, 3.14159265358979323846};
 };
 struct Rotation {
