@@ -123,6 +123,8 @@ PrecisionReport read_precision(const std::string& dir) {
   };
   auto d = [](const std::string& x) { return x.empty() || x == "nan" ? kNaN : std::strtod(x.c_str(), nullptr); };
   auto below = [](const std::string& x) { return x.empty() ? -1 : std::atoi(x.c_str()); };
+  // The clustered fraction came later: a precision.csv written before it replots without it.
+  const bool has_clusters = std::find(head.begin(), head.end(), "clustered_fraction_mean") != head.end();
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = split(line);
@@ -150,8 +152,6 @@ PrecisionReport read_precision(const std::string& dir) {
     w.alignment.ci95 = d(f[col("alignment_C_ci95")]);
     w.alignment_err = d(f[col("alignment_C_err")]);
     w.alignment_below = below(f[col("alignment_err_below_seed_spread")]);
-    // The clustered fraction came later: a precision.csv written before it replots without it.
-    const bool has_clusters = std::find(head.begin(), head.end(), "clustered_fraction_mean") != head.end();
     w.clustered.mean = has_clusters ? d(f[col("clustered_fraction_mean")]) : kNaN;
     w.clustered.ci95 = has_clusters ? d(f[col("clustered_fraction_ci95")]) : kNaN;
     w.clustered_err = has_clusters ? d(f[col("clustered_fraction_err")]) : kNaN;
