@@ -310,3 +310,88 @@ TEST_CASE("guiding.taper: a scenario key in um, 0 .. 0.25, default 0") {
   CHECK_THROWS_WITH(parse_scenario("[guiding]\nactive_following = true\ntaper = 0.3\n", "x.toml"),
                     doctest::Contains("x.toml: guiding.taper"));
 }
+
+namespace {
+// Cell A (head pole, particle 0, at the origin, body along -x, heading +x) and cell B antiparallel
+// beside it at y = W + gap, heading -x: both k^e = +1, B's particle 0 at its -x end, so B's tail
+// pole (particle N-1) is at x = tail_x, next to A's head segment: side by side, not end to end.
+Population antiparallel(const CellParams& c, double gap, double tail_x) {
+  Population p;
+  p.resize(2, c.N);
+  const double l0 = c.l0();
+  for (int i = 0; i < c.N; ++i) {
+    p.r.row(i) = Eigen::RowVector2d(-i * l0, 0);
+    p.r.row(c.N + i) = Eigen::RowVector2d(tail_x - (c.N - 1 - i) * l0, c.W + gap);
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("guiding.pair: poles (P_1 = 0 on the head, P_2 = 1 on the tail: end to end) and head_pole (D78)") {
+  for (const char* which : kCases) {
+    const std::string name = which;
+    CAPTURE(name);
+    ModelParams seg = guided(200, 0.25, which), pol = seg;
+    seg.law_values["guiding.pair"] = 0;
+    pol.law_values["guiding.pair"] = 1;
+    CHECK(GuidingGeometry::from(guided(200, 0.25, which)).pairs == PairRule::Poles);  // the default
+    // End to end, straight or at 0.5 rad: the closest points are the poles, so both readings agree
+    // bit for bit (and the force is there; straight, case c has nothing across the body to give).
+    for (double angle : {0.0, 0.5}) {
+      CAPTURE(angle);
+      const Population p = beside(seg.cell, 0.1e-6, angle);
+      const Positions F = forces(pol, p) - forces(unguided(pol), p);
+      if (angle > 0 || which != kCases[2]) CHECK(F.cwiseAbs().maxCoeff() > 10e-12);
+      CHECK((forces(pol, p) - forces(seg, p)).cwiseAbs().maxCoeff() == 0);
+    }
+    // Side by side: B's tail pole 0.1 um beside A's head segment, level with its middle. The
+    // segment reading attracts them (k^g gap = 80 pN across); the pole reading does not.
+    const Population side = antiparallel(seg.cell, 0.1e-6, -0.5 * seg.cell.l0());
+    const double across = (forces(seg, side) - forces(unguided(seg), side)).cwiseAbs().maxCoeff();
+    CHECK(across > 10e-12);
+    CHECK((forces(pol, side) - forces(unguided(pol), side)).cwiseAbs().maxCoeff() == 0);
+    // The head pole beside the tail segment's middle (B's tail pole 0.3 um ahead): the same.
+    const Population ahead = antiparallel(seg.cell, 0.1e-6, 0.3e-6);
+    CHECK((forces(seg, ahead) - forces(unguided(seg), ahead)).cwiseAbs().maxCoeff() > 10e-12);
+    CHECK((forces(pol, ahead) - forces(unguided(pol), ahead)).cwiseAbs().maxCoeff() == 0);
+    // head_pole: the head pole to any point of the tail segment. It keeps "ahead" (the head pole
+    // beside the tail segment) exactly as the segment reading, and drops "side" (the tail pole
+    // beside the middle of the head segment).
+    ModelParams hp = seg;
+    hp.law_values["guiding.pair"] = 2;
+    CHECK((forces(hp, ahead) - forces(seg, ahead)).cwiseAbs().maxCoeff() == 0);
+    CHECK((forces(hp, side) - forces(unguided(hp), side)).cwiseAbs().maxCoeff() == 0);
+    const Population end = beside(seg.cell, 0.1e-6, 0.5);
+    CHECK((forces(hp, end) - forces(seg, end)).cwiseAbs().maxCoeff() == 0);
+  }
+}
+
+TEST_CASE("guiding.pair = poles: reversal suppression counts end-to-end heads only (D78, D30)") {
+  ModelParams m = guided(200, 0.25, "guiding.active_following");
+  m.law_values["guiding.pair"] = 1;
+  std::vector<char> held;
+  HeadEngagement poles(GuidingGeometry::from(m));
+  poles.engaged(follower_and_leader(m.cell, 0.1e-6), held);
+  CHECK(held == std::vector<char>{1, 0});  // the follower's head, end to end; the leader's head is free
+  const Population side = antiparallel(m.cell, 0.1e-6, -0.5 * m.cell.l0());
+  poles.engaged(side, held);
+  CHECK(held == std::vector<char>{0, 0});
+  m.law_values["guiding.pair"] = 0;
+  HeadEngagement segments(GuidingGeometry::from(m));
+  segments.engaged(side, held);
+  CHECK(held == std::vector<char>{1, 1});  // the segment reading: each head is beside the other's tail
+}
+
+TEST_CASE("guiding.pair: a scenario choice, poles (default), segments or head_pole") {
+  CHECK(GuidingGeometry::from(parse_scenario("", "x.toml").model).pairs == PairRule::Poles);
+  const Scenario g = parse_scenario("[guiding]\nhead_tail_adhesion = true\npair = \"segments\"\n", "x.toml");
+  CHECK(g.model.law_values.at("guiding.pair") == 0);
+  CHECK(GuidingGeometry::from(g.model).pairs == PairRule::Segments);
+  const Scenario s = parse_scenario("[guiding]\nhead_tail_adhesion = true\npair = \"poles\"\n", "x.toml");
+  CHECK(s.model.law_values.at("guiding.pair") == 1);
+  CHECK(GuidingGeometry::from(s.model).pairs == PairRule::Poles);
+  const Scenario h = parse_scenario("[guiding]\nhead_tail_adhesion = true\npair = \"head_pole\"\n", "x.toml");
+  CHECK(GuidingGeometry::from(h.model).pairs == PairRule::HeadPole);
+  CHECK_THROWS_WITH_AS(parse_scenario("[guiding]\npair = \"ends\"\n", "x.toml"), doctest::Contains("x.toml: guiding.pair"),
+                       ScenarioError);
+}

@@ -12,26 +12,41 @@ namespace myxo {
 
 namespace {
 
+// The pair of head segment row h (of a cell with direction ke_h) and tail segment row t (ke_t).
+// The head pole is the head segment's P = 0 end for k^e = +1 (particle 0) and its P = 1 end for
+// k^e = -1; the tail pole the opposite ends. closest_points clamps to exactly 0 or 1, so the
+// pole tests are exact.
 template <int D>
-HeadTailPair<D> solve(const Positions& r, int h, int t, double box) {
+HeadTailPair<D> solve(const Positions& r, int h, int t, int ke_h, int ke_t, double box) {
   const VecD<D> a1 = at<D>(r, h), b1 = at<D>(r, h + 1);
   const VecD<D> shift = periodic_shift<D>(a1, at<D>(r, t), box);
   const VecD<D> a2 = at<D>(r, t) + shift, b2 = at<D>(r, t + 1) + shift;
   const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
-  return {h, t, cp.s, cp.t, std::sqrt(cp.dist2), cp.d};
+  return {h, t, cp.s, cp.t, std::sqrt(cp.dist2), cp.d, cp.s == (ke_h > 0 ? 0.0 : 1.0), cp.t == (ke_t > 0 ? 1.0 : 0.0)};
 }
 
 enum class Role { Head, Tail };
+
+template <int D>
+bool guides(PairRule rule, const HeadTailPair<D>& p) {
+  switch (rule) {
+    case PairRule::Segments: return true;
+    case PairRule::Poles: return p.head_pole && p.tail_pole;
+    case PairRule::HeadPole: return p.head_pole;
+  }
+  return true;
+}
 
 // The one head/tail pair search. Role::Head: fn(pair) for every tail segment (of any cell, c's own
 // included, not the head segment itself) among the grid's candidates of c's head segment;
 // Role::Tail: for every head segment near c's tail segment. Each pair is solved as (head, tail)
 // whichever side asks, so both cells see the same numbers. fn tests d itself. The partners come
 // in ascending segment id, whatever the broad phase's order (a Verlet list kept from an earlier
-// state lists them differently), so the forces' sums do not depend on it (D73).
+// state lists them differently), so the forces' sums do not depend on it (D73). Only the pairs
+// g.pairs lets guide are passed on (D78).
 template <int D, class Fn>
-void for_each_partner(const Population& pop, const Positions& r, const NeighbourGrid& grid, double box, int c,
-                      Role role, Fn&& fn) {
+void for_each_partner(const Population& pop, const Positions& r, const NeighbourGrid& grid, const GuidingGeometry& g,
+                      int c, Role role, Fn&& fn) {
   const int N = pop.N, spc = N - 1;
   const bool head = role == Role::Head;
   const int mine = head ? head_segment(pop, c) : tail_segment(pop, c);
@@ -44,8 +59,10 @@ void for_each_partner(const Population& pop, const Positions& r, const Neighbour
   });
   std::sort(found.begin(), found.end());
   for (const int q : found) {
-    const int own = c * N + mine, other = pop.segment_row(q);
-    fn(head ? solve<D>(r, own, other, box) : solve<D>(r, other, own, box));
+    const int own = c * N + mine, other = pop.segment_row(q), ko = pop.ke[q / spc];
+    const HeadTailPair<D> p = head ? solve<D>(r, own, other, pop.ke[c], ko, g.box)
+                                   : solve<D>(r, other, own, ko, pop.ke[c], g.box);
+    if (guides(g.pairs, p)) fn(p);
   }
 }
 
@@ -61,6 +78,7 @@ GuidingGeometry GuidingGeometry::from(const ModelParams& m) {
   g.outer = axis ? d_g : m.cell.W + d_g;
   g.taper = law_value(m, guiding_key::taper, 0.0);
   g.box = m.domain.periodic ? m.domain.side : 0.0;
+  g.pairs = static_cast<PairRule>(static_cast<int>(law_value(m, guiding_key::pair, guiding_key::pair_default)));
   return g;
 }
 
@@ -86,9 +104,8 @@ void HeadTailGuiding::add(const ForceContext& ctx, int first, int last, Position
 template <int D>
 void HeadTailGuiding::add_forces(const ForceContext& ctx, int first, int last, Positions& F) const {
   const Population& pop = ctx.pop;
-  const double box = g_.box;
   for (int c = first; c < last; ++c) {
-    for_each_partner<D>(pop, ctx.r, *ctx.grid, box, c, Role::Head, [&](const HeadTailPair<D>& p) {
+    for_each_partner<D>(pop, ctx.r, *ctx.grid, g_, c, Role::Head, [&](const HeadTailPair<D>& p) {
       const VecD<D> f = force<D>(p);
       VecD<D> f0 = (1 - p.s) * f, f1 = p.s * f;
       if (case_ == GuidingCase::Passive) {  // steering: nothing along the body's tangent at either particle
@@ -100,7 +117,7 @@ void HeadTailGuiding::add_forces(const ForceContext& ctx, int first, int last, P
       at<D>(F, p.head_row + 1) += f1;
     });
     if (case_ != GuidingCase::Adhesion) continue;  // following: the leader feels nothing
-    for_each_partner<D>(pop, ctx.r, *ctx.grid, box, c, Role::Tail, [&](const HeadTailPair<D>& p) {
+    for_each_partner<D>(pop, ctx.r, *ctx.grid, g_, c, Role::Tail, [&](const HeadTailPair<D>& p) {
       const VecD<D> f = force<D>(p);
       at<D>(F, p.tail_row) -= (1 - p.u) * f;
       at<D>(F, p.tail_row + 1) -= p.u * f;
@@ -122,7 +139,7 @@ void HeadEngagement::engaged(const Population& pop, std::vector<char>& out) {
   grid_.build(pop, pop.r, g_.end(), g_.box);
   with_dim(pop.r.cols(), [&](auto D) {
     for (int c = 0; c < pop.cells(); ++c)
-      for_each_partner<D.value>(pop, pop.r, grid_, g_.box, c, Role::Head, [&](const HeadTailPair<D.value>& p) {
+      for_each_partner<D.value>(pop, pop.r, grid_, g_, c, Role::Head, [&](const HeadTailPair<D.value>& p) {
         if (p.d < g_.end()) out[static_cast<size_t>(c)] = 1;
       });
   });

@@ -1,8 +1,10 @@
 // Guiding case (a), head-to-tail adhesion (thesis 5.2): the registered law, which also owns the keys
-// the three guiding cases share (F^g_max, d_g, the form of the range, its taper) and their
+// the three guiding cases share (F^g_max, d_g, the form of the range, its taper, which pairs) and their
 // consistency checks.
 // The geometry and the force are laws/guiding.cpp's.
 #include "myxo/laws/head_tail_adhesion.hpp"
+
+#include <algorithm>
 
 namespace myxo {
 
@@ -35,6 +37,21 @@ struct Law final : GuidingLaw {
     };
     form.set = [](ModelParams& m, const KeyValue& v) { m.law_values[gk::form] = std::get<std::string>(v) == "axis" ? 1.0 : 0.0; };
     k.push_back(form);
+    Key<ModelParams> pair;
+    pair.path = gk::pair;
+    pair.type = KeyType::Choice;
+    pair.choices = {"segments", "poles", "head_pole"};
+    pair.thesis = "5.2 (D78)";
+    pair.doc = "which closest points of a head and a tail segment guide: segments: any; poles: the head pole and "
+               "the tail pole (P_1 = 0, P_2 = 1: end to end); head_pole: the head pole and any point of the tail";
+    pair.get = [choices = pair.choices](const ModelParams& m) -> std::optional<KeyValue> {
+      return KeyValue(choices.at(static_cast<size_t>(law_value(m, gk::pair, gk::pair_default))));
+    };
+    pair.set = [choices = pair.choices](ModelParams& m, const KeyValue& v) {
+      const auto it = std::find(choices.begin(), choices.end(), std::get<std::string>(v));
+      m.law_values[gk::pair] = static_cast<double>(it - choices.begin());  // the schema admits choices only
+    };
+    k.push_back(pair);
     return k;
   }
   void convert(ModelParams& m, const std::set<std::string>& /*given*/) const override {

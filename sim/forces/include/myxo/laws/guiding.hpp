@@ -10,7 +10,7 @@
 //                         t_i at each head particle): steering, never a push along the axis
 // Keys (values in ModelParams::law_values): guiding.head_tail_adhesion, guiding.active_following,
 // guiding.passive_following (at most one), guiding.max_force, guiding.distance, guiding.form,
-// guiding.taper.
+// guiding.taper, guiding.pair.
 #include <vector>
 
 #include "myxo/force_law.hpp"
@@ -20,6 +20,11 @@ namespace myxo {
 
 enum class GuidingCase { Adhesion, Active, Passive };
 
+// Which head/tail segment pairs guide (D78), by where their closest points lie: anywhere on the two
+// segments ("segments"), at both poles ("poles": P_1 = 0 at the head pole, P_2 = 1 at the tail
+// pole, end to end), or at the head pole and anywhere on the tail segment ("head_pole").
+enum class PairRule { Segments = 0, Poles = 1, HeadPole = 2 };
+
 namespace guiding_key {  // the keys' dotted paths and SI defaults
 inline constexpr const char* adhesion = "guiding.head_tail_adhesion";
 inline constexpr const char* active = "guiding.active_following";
@@ -28,8 +33,10 @@ inline constexpr const char* max_force = "guiding.max_force";
 inline constexpr const char* distance = "guiding.distance";
 inline constexpr const char* form = "guiding.form";  // law_values: 0 = "gap", 1 = "axis"
 inline constexpr const char* taper = "guiding.taper";  // D76: 0 = the thesis's step to zero at the edge
+inline constexpr const char* pair = "guiding.pair";    // D78, law_values: PairRule as a number
 inline constexpr double max_force_default = 200e-12;  // thesis 5.2: 200 pN unless a movie says 100 or 1000
 inline constexpr double distance_default = 0.25e-6;   // thesis 5.2 "2.5 um (i.e. half of ... W)": W/2, D28
+inline constexpr double pair_default = 1;              // PairRule::Poles: the thesis's end-to-end pairs, D78
 }  // namespace guiding_key
 // Reversal suppression (thesis 5.3, D30): a scenario key of the reversal events (Boolean, in
 // ModelParams::law_values), whose "head in interaction" is this file's HeadEngagement.
@@ -47,6 +54,7 @@ struct GuidingGeometry {
   double outer = 0;  // the thesis range's outer bound on d, m
   double taper = 0;  // width of the linear fall to zero beyond outer, m (0: the thesis's step)
   double box = 0;    // periodic side, 0: open plane
+  PairRule pairs = PairRule::Segments;  // D78: which closest points count
 
   static GuidingGeometry from(const ModelParams& m);  // from the guiding.* keys
   // Where the force ends: outer + taper.
@@ -63,14 +71,17 @@ struct GuidingGeometry {
 };
 
 // One head-tail pair as seen from the head: first rows of the head and tail segments, the closest
-// points' parameters on each (P_1 = s on the head, P_2 = u on the tail), their distance and the
-// vector from the tail's closest point to the head's (minimum image). The one pair search that
-// finds them (laws/guiding.cpp, for_each_head_tail_pair) serves the forces and HeadEngagement.
+// points' parameters on each (P_1 = s on the head, P_2 = u on the tail), their distance, the
+// vector from the tail's closest point to the head's (minimum image), and whether each closest
+// point is its segment's pole (the head's leading particle, the tail's trailing one; both: an
+// end-to-end pair, D78). The one pair search that finds them (laws/guiding.cpp,
+// for_each_partner) serves the forces and HeadEngagement.
 template <int D>
 struct HeadTailPair {
   int head_row, tail_row;
   double s, u, d;
   VecD<D> delta;
+  bool head_pole, tail_pole;
 };
 
 // Segment index (within its cell) of the head and the tail: the segments at the leading and the
@@ -95,9 +106,6 @@ class HeadTailGuiding final : public ForceTerm {
   GuidingGeometry g_;
 };
 
-// Which cells have their head in a head-to-tail interaction (thesis 5.3, reversal suppression;
-// D30): the head segment within d < end() of a tail segment (contact d <= W included). Used by the
-// reversal events through a callback, so they never see forces. Owns its broad phase.
 // A registered guiding law: its name, its case and its switch (a Boolean key); the three law files
 // (laws/head_tail_adhesion.cpp, active_following.cpp, passive_following.cpp) are instances.
 class GuidingLaw : public ForceLaw {
@@ -117,6 +125,10 @@ class GuidingLaw : public ForceLaw {
   const char *key_, *doc_;
 };
 
+// Which cells have their head in a head-to-tail interaction (thesis 5.3, reversal suppression;
+// D30): the head segment within d < end() of a tail segment (contact d <= W included), among the
+// pairs guiding.pair lets guide (D78). Used by the
+// reversal events through a callback, so they never see forces. Owns its broad phase.
 class HeadEngagement {
  public:
   explicit HeadEngagement(const GuidingGeometry& g) : g_(g) {}
