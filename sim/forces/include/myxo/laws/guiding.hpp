@@ -54,7 +54,7 @@ struct GuidingGeometry {
   double outer = 0;  // the thesis range's outer bound on d, m
   double taper = 0;  // width of the linear fall to zero beyond outer, m (0: the thesis's step)
   double box = 0;    // periodic side, 0: open plane
-  PairRule pairs = PairRule::Segments;  // D78: which closest points count
+  PairRule pairs = PairRule::Poles;  // D78: which closest points count (the key's default)
 
   static GuidingGeometry from(const ModelParams& m);  // from the guiding.* keys
   // Where the force ends: outer + taper.
