@@ -313,17 +313,46 @@ TEST_CASE("guiding.taper: a scenario key in um, 0 .. 0.25, default 0") {
 
 namespace {
 // Cell A (head pole, particle 0, at the origin, body along -x, heading +x) and cell B antiparallel
-// beside it at y = W + gap, heading -x: both k^e = +1, B's particle 0 at its -x end, so B's tail
-// pole (particle N-1) is at x = tail_x, next to A's head segment: side by side, not end to end.
+// beside it, heading -x: both k^e = +1, B's particle 0 at its -x end, so B's tail pole (particle
+// N-1) is at (tail_x, W + gap), next to A's head segment: side by side, not end to end. B is tilted
+// by 0.02 rad away from A about its tail pole, so no two segments are exactly parallel and every
+// closest point is unique.
 Population antiparallel(const CellParams& c, double gap, double tail_x) {
   Population p;
   p.resize(2, c.N);
-  const double l0 = c.l0();
+  const double l0 = c.l0(), tilt = 0.02;
   for (int i = 0; i < c.N; ++i) {
+    const double back = (c.N - 1 - i) * l0;  // distance from B's tail pole along its body
     p.r.row(i) = Eigen::RowVector2d(-i * l0, 0);
-    p.r.row(c.N + i) = Eigen::RowVector2d(tail_x - (c.N - 1 - i) * l0, c.W + gap);
+    p.r.row(c.N + i) = Eigen::RowVector2d(tail_x - back * std::cos(tilt), c.W + gap + back * std::sin(tilt));
   }
   return p;
+}
+
+// The same cells with each one's particles numbered from the other end and k^e = -1: the same
+// bodies, heads and tails, so the guiding forces must be the same, row for row reversed.
+Population mirrored(const Population& p) {
+  Population q = p;
+  for (int c = 0; c < p.cells(); ++c) {
+    for (int i = 0; i < p.N; ++i) q.r.row(c * p.N + i) = p.r.row(c * p.N + p.N - 1 - i);
+    q.ke[static_cast<size_t>(c)] = -p.ke[static_cast<size_t>(c)];
+  }
+  return q;
+}
+
+Positions guiding_forces(const ModelParams& m, const Population& p) { return forces(m, p) - forces(unguided(m), p); }
+
+Positions mirrored_back(const Positions& F, int N) {
+  Positions G = F;
+  for (Eigen::Index c = 0; c < F.rows() / N; ++c)
+    for (int i = 0; i < N; ++i) G.row(c * N + i) = F.row(c * N + N - 1 - i);
+  return G;
+}
+
+// The guiding forces of p and of mirrored(p), rows mapped back, agree to rounding.
+void check_mirror(const ModelParams& m, const Population& p) {
+  const Positions F = guiding_forces(m, p), G = mirrored_back(guiding_forces(m, mirrored(p)), p.N);
+  CHECK((F - G).cwiseAbs().maxCoeff() <= 1e-9 * 200e-12);
 }
 }  // namespace
 
@@ -354,15 +383,25 @@ TEST_CASE("guiding.pair: poles (P_1 = 0 on the head, P_2 = 1 on the tail: end to
     const Population ahead = antiparallel(seg.cell, 0.1e-6, 0.3e-6);
     CHECK((forces(seg, ahead) - forces(unguided(seg), ahead)).cwiseAbs().maxCoeff() > 10e-12);
     CHECK((forces(pol, ahead) - forces(unguided(pol), ahead)).cwiseAbs().maxCoeff() == 0);
-    // head_pole: the head pole to any point of the tail segment. It keeps "ahead" (the head pole
-    // beside the tail segment) exactly as the segment reading, and drops "side" (the tail pole
+    // head_pole: the head pole to any point of the tail segment. It keeps "ahead" (A's head pole
+    // beside B's tail segment) exactly as the segment reading, and drops "side" (the tail pole
     // beside the middle of the head segment).
     ModelParams hp = seg;
     hp.law_values["guiding.pair"] = 2;
-    CHECK((forces(hp, ahead) - forces(seg, ahead)).cwiseAbs().maxCoeff() == 0);
+    CHECK(guiding_forces(hp, ahead).row(0).norm() > 10e-12);
+    CHECK((guiding_forces(hp, ahead).row(0) - guiding_forces(seg, ahead).row(0)).cwiseAbs().maxCoeff() == 0);
     CHECK((forces(hp, side) - forces(unguided(hp), side)).cwiseAbs().maxCoeff() == 0);
     const Population end = beside(seg.cell, 0.1e-6, 0.5);
     CHECK((forces(hp, end) - forces(seg, end)).cwiseAbs().maxCoeff() == 0);
+    // k^e = -1: the head pole is the head segment's P = 1 end and the tail pole the tail
+    // segment's P = 0 end. The mirrored cells give the same forces under every reading, for
+    // both the head's and the tail's side of the pair (case a).
+    for (const ModelParams* r : {&seg, &pol, &hp})
+      for (const Population* q : {&end, &side, &ahead}) check_mirror(*r, *q);
+    CHECK(guiding_forces(pol, mirrored(end)).cwiseAbs().maxCoeff() > 10e-12);
+    CHECK(guiding_forces(pol, mirrored(side)).cwiseAbs().maxCoeff() == 0);
+    CHECK(guiding_forces(pol, mirrored(ahead)).cwiseAbs().maxCoeff() == 0);
+    CHECK(guiding_forces(hp, mirrored(ahead)).cwiseAbs().maxCoeff() > 10e-12);
   }
 }
 

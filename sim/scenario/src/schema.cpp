@@ -134,7 +134,8 @@ std::vector<SKey> core_keys() {
   // Kept in law_values (the reversal events read it; the guiding geometry says which heads are held).
   k.push_back(lift(law_value_key(reversal_suppression_key, KeyType::Boolean, unit::none, Range::any(), 0.0, "5.3 (D30)",
                                  "a cell whose head is in a head-to-tail interaction (d < W + d_g + taper from a tail, "
-                                 "guiding.distance, guiding.form, guiding.taper) does not reverse; its clock restarts")));
+                                 "guiding.distance, guiding.form, guiding.taper, among the pairs guiding.pair counts) does not reverse; "
+                                 "its clock restarts")));
 
   k.push_back(string_choice("init.kind", {"straight", "two-random", "random", "aligned-random", "aligned-packed", "spiral", "h5md", "csv", "dropped"},
                             [](S& s) -> std::string { return init_kind_text(s.init.kind); }, "2.3", "initial configuration"));
