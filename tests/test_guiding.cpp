@@ -369,20 +369,20 @@ TEST_CASE("guiding.pair: poles (P_1 = 0 on the head, P_2 = 1 on the tail: end to
     for (double angle : {0.0, 0.5}) {
       CAPTURE(angle);
       const Population p = beside(seg.cell, 0.1e-6, angle);
-      const Positions F = forces(pol, p) - forces(unguided(pol), p);
+      const Positions F = guiding_forces(pol, p);
       if (angle > 0 || which != kCases[2]) CHECK(F.cwiseAbs().maxCoeff() > 10e-12);
       CHECK((forces(pol, p) - forces(seg, p)).cwiseAbs().maxCoeff() == 0);
     }
     // Side by side: B's tail pole 0.1 um beside A's head segment, level with its middle. The
     // segment reading attracts them (k^g gap = 80 pN across); the pole reading does not.
     const Population side = antiparallel(seg.cell, 0.1e-6, -0.5 * seg.cell.l0());
-    const double across = (forces(seg, side) - forces(unguided(seg), side)).cwiseAbs().maxCoeff();
+    const double across = guiding_forces(seg, side).cwiseAbs().maxCoeff();
     CHECK(across > 10e-12);
-    CHECK((forces(pol, side) - forces(unguided(pol), side)).cwiseAbs().maxCoeff() == 0);
+    CHECK(guiding_forces(pol, side).cwiseAbs().maxCoeff() == 0);
     // The head pole beside the tail segment's middle (B's tail pole 0.3 um ahead): the same.
     const Population ahead = antiparallel(seg.cell, 0.1e-6, 0.3e-6);
-    CHECK((forces(seg, ahead) - forces(unguided(seg), ahead)).cwiseAbs().maxCoeff() > 10e-12);
-    CHECK((forces(pol, ahead) - forces(unguided(pol), ahead)).cwiseAbs().maxCoeff() == 0);
+    CHECK(guiding_forces(seg, ahead).cwiseAbs().maxCoeff() > 10e-12);
+    CHECK(guiding_forces(pol, ahead).cwiseAbs().maxCoeff() == 0);
     // head_pole: the head pole to any point of the tail segment. It keeps "ahead" (A's head pole
     // beside B's tail segment) exactly as the segment reading, and drops "side" (the tail pole
     // beside the middle of the head segment).
@@ -390,7 +390,7 @@ TEST_CASE("guiding.pair: poles (P_1 = 0 on the head, P_2 = 1 on the tail: end to
     hp.law_values["guiding.pair"] = 2;
     CHECK(guiding_forces(hp, ahead).row(0).norm() > 10e-12);
     CHECK((guiding_forces(hp, ahead).row(0) - guiding_forces(seg, ahead).row(0)).cwiseAbs().maxCoeff() == 0);
-    CHECK((forces(hp, side) - forces(unguided(hp), side)).cwiseAbs().maxCoeff() == 0);
+    CHECK(guiding_forces(hp, side).cwiseAbs().maxCoeff() == 0);
     const Population end = beside(seg.cell, 0.1e-6, 0.5);
     CHECK((forces(hp, end) - forces(seg, end)).cwiseAbs().maxCoeff() == 0);
     // k^e = -1: the head pole is the head segment's P = 1 end and the tail pole the tail

@@ -1,6 +1,8 @@
 // The registry: the list in laws.def.
 #include "myxo/force_law.hpp"
 
+#include <algorithm>
+
 namespace myxo {
 
 #define MYXO_FORCE_LAW(name) const ForceLaw& name##_law();
@@ -36,6 +38,18 @@ Key<ModelParams> law_value_key(std::string path, KeyType type, Unit u, Range ran
     m.law_values[key] = boolean ? (std::get<bool>(v) ? 1.0 : 0.0) : std::get<double>(v);
   };
   return k;
+}
+
+Key<ModelParams> law_choice_key(std::string path, std::vector<std::string> choices, double fallback, std::string thesis,
+                                std::string doc) {
+  const std::string key = path;
+  return choice_key<ModelParams>(
+      std::move(path), choices,
+      [key, choices, fallback](const ModelParams& m) { return choices.at(static_cast<size_t>(law_value(m, key, fallback))); },
+      [key, choices](ModelParams& m, const std::string& v) {  // the schema admits the choices only
+        m.law_values[key] = static_cast<double>(std::find(choices.begin(), choices.end(), v) - choices.begin());
+      },
+      std::move(thesis), std::move(doc));
 }
 
 double law_value(const ModelParams& m, const std::string& path, double fallback) {

@@ -4,8 +4,6 @@
 // The geometry and the force are laws/guiding.cpp's.
 #include "myxo/laws/head_tail_adhesion.hpp"
 
-#include <algorithm>
-
 namespace myxo {
 
 namespace {
@@ -25,33 +23,13 @@ struct Law final : GuidingLaw {
                               "width over which the force falls linearly from its edge value to zero beyond the range "
                               "(docs/MODEL.md D76)",
                               "0: the thesis's step to zero at the edge; > 0 makes the right-hand side continuous"));
-    Key<ModelParams> form;
-    form.path = gk::form;
-    form.type = KeyType::Choice;
-    form.choices = {"gap", "axis"};
-    form.thesis = "5.2 (D28)";
-    form.doc = "gap: acts for W < d < W + d_g, F^g_max at the edge; axis: W < d < d_g (d_g > cell.width), "
-               "F^g_max (d_g - W)/d_g at the edge";
-    form.get = [](const ModelParams& m) -> std::optional<KeyValue> {
-      return KeyValue(std::string(law_value(m, gk::form, 0.0) != 0 ? "axis" : "gap"));
-    };
-    form.set = [](ModelParams& m, const KeyValue& v) { m.law_values[gk::form] = std::get<std::string>(v) == "axis" ? 1.0 : 0.0; };
-    k.push_back(form);
-    Key<ModelParams> pair;
-    pair.path = gk::pair;
-    pair.type = KeyType::Choice;
-    pair.choices = {"segments", "poles", "head_pole"};
-    pair.thesis = "5.2 (D78)";
-    pair.doc = "which closest points of a head and a tail segment guide: segments: any; poles: the head pole and "
-               "the tail pole (P_1 = 0, P_2 = 1: end to end); head_pole: the head pole and any point of the tail";
-    pair.get = [choices = pair.choices](const ModelParams& m) -> std::optional<KeyValue> {
-      return KeyValue(choices.at(static_cast<size_t>(law_value(m, gk::pair, gk::pair_default))));
-    };
-    pair.set = [choices = pair.choices](ModelParams& m, const KeyValue& v) {
-      const auto it = std::find(choices.begin(), choices.end(), std::get<std::string>(v));
-      m.law_values[gk::pair] = static_cast<double>(it - choices.begin());  // the schema admits choices only
-    };
-    k.push_back(pair);
+    k.push_back(law_choice_key(gk::form, {"gap", "axis"}, 0, "5.2 (D28)",
+                               "gap: acts for W < d < W + d_g, F^g_max at the edge; axis: W < d < d_g (d_g > cell.width), "
+                               "F^g_max (d_g - W)/d_g at the edge"));
+    k.push_back(law_choice_key(gk::pair, {"segments", "poles", "head_pole"}, gk::pair_default, "5.2 (D78)",
+                               "which closest points of a head and a tail segment guide: segments: any; poles: the head "
+                               "pole and the tail pole (P_1 = 0, P_2 = 1: end to end); head_pole: the head pole and any "
+                               "point of the tail"));
     return k;
   }
   void convert(ModelParams& m, const std::set<std::string>& /*given*/) const override {

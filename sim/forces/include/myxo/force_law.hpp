@@ -127,6 +127,10 @@ class ForceLaw {
 // params.hpp): Real or Boolean (stored as 0 / 1), SI default `fallback` when not given.
 Key<ModelParams> law_value_key(std::string path, KeyType type, Unit u, Range range, double fallback,
                                std::string thesis, std::string doc, std::string note = "");
+// A Choice key of a law in ModelParams::law_values, stored as the index of its text in `choices`;
+// `fallback` is the index when not given.
+Key<ModelParams> law_choice_key(std::string path, std::vector<std::string> choices, double fallback, std::string thesis,
+                                std::string doc);
 // Its value: the scenario's, else the fallback.
 double law_value(const ModelParams& m, const std::string& path, double fallback);
 

@@ -127,8 +127,8 @@ class GuidingLaw : public ForceLaw {
 
 // Which cells have their head in a head-to-tail interaction (thesis 5.3, reversal suppression;
 // D30): the head segment within d < end() of a tail segment (contact d <= W included), among the
-// pairs guiding.pair lets guide (D78). Used by the
-// reversal events through a callback, so they never see forces. Owns its broad phase.
+// pairs guiding.pair lets guide (D78). Used by the reversal events through a callback, so they
+// never see forces. Owns its broad phase.
 class HeadEngagement {
  public:
   explicit HeadEngagement(const GuidingGeometry& g) : g_(g) {}
