@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "myxo/forces.hpp"
@@ -190,41 +191,156 @@ TEST_CASE("Model with a kept Verlet list: contacts and head-tail adhesion bit fo
   CHECK((F2 - Fu).cwiseAbs().maxCoeff() > 1e-12);
 }
 
-TEST_CASE("HeadTailGuiding sums its partners in segment-id order: any broad phase gives the same bits (D73)") {
+TEST_CASE("NeighbourGrid over members only: every member pair within reach is found, no other segment") {
+  for (double box : {std::sqrt(150 / 5e10), 0.0}) {
+    CAPTURE(box);
+    Population pop = crowd(0, box);
+    pop.r(0, 0) += 40e-6;  // particle 0 of cell 0: its end segment 0, a member, crosses the population
+    const std::vector<int> ends = end_segments(pop);
+    const int spc = pop.N - 1;
+    REQUIRE(ends.size() == static_cast<size_t>(2 * pop.cells()));
+    const double reach = 0.75e-6;
+    NeighbourGrid grid;
+    grid.build(pop, pop.r, reach, box, &ends);
+    CHECK(grid.long_segments() == 1);  // the stretched member; the bins are the others'
+    std::vector<char> member(static_cast<size_t>(pop.cells() * spc), 0);
+    for (int s : ends) member[static_cast<size_t>(s)] = 1;
+    int pairs = 0;
+    for (int s : ends) {
+      std::vector<int> found;
+      grid.for_each_candidate<2>(s, [&](int q) { found.push_back(q); });
+      for (int q : found) CHECK(member[static_cast<size_t>(q)] == 1);
+      const int ps = s + s / spc;
+      for (int q : ends) {  // brute force: the members' closest points
+        const int pq = q + q / spc;
+        const Eigen::Vector2d a1 = pop.r.row(ps), b1 = pop.r.row(ps + 1);
+        const Eigen::Vector2d shift = periodic_shift<2>(a1, Eigen::Vector2d(pop.r.row(pq)), box);
+        const ClosestPoints cp = closest_points(a1, b1, Eigen::Vector2d(pop.r.row(pq)) + shift,
+                                                Eigen::Vector2d(pop.r.row(pq + 1)) + shift);
+        if (q == s || cp.dist2 >= reach * reach) continue;
+        ++pairs;
+        CHECK(std::find(found.begin(), found.end(), q) != found.end());
+      }
+    }
+    CHECK(pairs > 20);  // the test sees pairs, the stretched member's among them
+  }
+}
+
+namespace {
+
+// Head-to-tail adhesion between every head and every tail segment, poles only (D78), written apart
+// from laws/guiding.cpp: per cell, its head's partners then its tail's, each in ascending segment id.
+Positions adhesion_brute_force(const Population& pop, const GuidingGeometry& g) {
+  const int N = pop.N, spc = N - 1;
+  Positions F = Positions::Zero(pop.r.rows(), 2);
+  const auto pair_force = [&](int ch, int ct, double& s, double& u) -> Eigen::Vector2d {
+    const int h = ch * N + head_segment(pop, ch), t = ct * N + tail_segment(pop, ct);
+    const Eigen::Vector2d a1 = pop.r.row(h), b1 = pop.r.row(h + 1);
+    const Eigen::Vector2d shift = periodic_shift<2>(a1, Eigen::Vector2d(pop.r.row(t)), g.box);
+    const ClosestPoints cp = closest_points(a1, b1, Eigen::Vector2d(pop.r.row(t)) + shift,
+                                            Eigen::Vector2d(pop.r.row(t + 1)) + shift);
+    s = cp.s;
+    u = cp.t;
+    const bool poles = cp.s == (pop.ke[ch] > 0 ? 0.0 : 1.0) && cp.t == (pop.ke[ct] > 0 ? 1.0 : 0.0);
+    const double d = std::sqrt(cp.dist2);
+    if (!poles || !g.acts(d)) return Eigen::Vector2d::Zero();
+    return (-g.magnitude(d) / d) * cp.d;
+  };
+  for (int c = 0; c < pop.cells(); ++c) {
+    const int h = c * N + head_segment(pop, c), t = c * N + tail_segment(pop, c);
+    for (int o = 0; o < pop.cells(); ++o) {  // c's head, ascending tail segment ids (o's tail)
+      if (o == c && spc == 1) continue;
+      double s, u;
+      const Eigen::Vector2d f = pair_force(c, o, s, u);
+      if (f.isZero(0)) continue;
+      F.row(h) += ((1 - s) * f).transpose();
+      F.row(h + 1) += (s * f).transpose();
+    }
+    for (int o = 0; o < pop.cells(); ++o) {  // c's tail, ascending head segment ids
+      if (o == c && spc == 1) continue;
+      double s, u;
+      const Eigen::Vector2d f = pair_force(o, c, s, u);
+      if (f.isZero(0)) continue;
+      F.row(t) -= ((1 - u) * f).transpose();
+      F.row(t + 1) -= (u * f).transpose();
+    }
+  }
+  return F;
+}
+
+}  // namespace
+
+TEST_CASE("HeadTailGuiding's own broad phase over the end segments: the forces of a brute force over all heads and tails") {
   ModelParams m;
-  m.domain.periodic = false;
   m.law_values["guiding.head_tail_adhesion"] = 1;
   m.law_values["guiding.max_force"] = 200e-12;
   m.law_values["guiding.distance"] = 0.25e-6;
-  const GuidingGeometry g = GuidingGeometry::from(m);
-  // Columns of straight cells head to tail, 0.52 um apart, rows W apart: every head has three
-  // tails within W + d_g (ahead at 0.52 um and both diagonals at 0.72 um), in different bins.
-  Rng rng(21);
-  const int cols = 6, rows = 8, N = m.cell.N;
-  Population pop = init::random(m.cell, cols * rows, 100e-6, false, rng, false);
+  const int N = m.cell.N;
   const double l0 = m.cell.l0(), span = (N - 1) * l0, gap = 0.52e-6;
-  for (int a = 0; a < cols; ++a)
-    for (int b = 0; b < rows; ++b) {
-      const int c = (b * 7 + a * 3) % (cols * rows);  // ids not in the order of the bins
-      pop.ke[c] = 1;                                  // head: particle 0, at the +x end
-      for (int i = 0; i < N; ++i) {
-        pop.r(c * N + i, 0) = a * (span + gap) + span - i * l0 + 1e-9 * b;
-        pop.r(c * N + i, 1) = b * m.cell.W;
+  SUBCASE("columns head to tail, ids not in the order of the bins") {
+    // Columns of straight cells head to tail, 0.52 um apart, rows W apart: every head has three
+    // tails within W + d_g (ahead at 0.52 um and both diagonals at 0.72 um), in different bins.
+    m.domain.periodic = false;
+    const GuidingGeometry g = GuidingGeometry::from(m);
+    Rng rng(21);
+    const int cols = 6, rows = 8;
+    Population pop = init::random(m.cell, cols * rows, 100e-6, false, rng, false);
+    for (int a = 0; a < cols; ++a)
+      for (int b = 0; b < rows; ++b) {
+        const int c = (b * 7 + a * 3) % (cols * rows);
+        pop.ke[c] = 1;  // head: particle 0, at the +x end
+        for (int i = 0; i < N; ++i) {
+          pop.r(c * N + i, 0) = a * (span + gap) + span - i * l0 + 1e-9 * b;
+          pop.r(c * N + i, 1) = b * m.cell.W;
+        }
       }
-    }
-  const HeadTailGuiding term(GuidingCase::Adhesion, g);
-  BodyAxes ax;
-  compute_body_axes(pop, pop.r, 0, pop.cells(), ax, m.rules);
-  const auto with = [&](double reach) {
-    NeighbourGrid grid;
-    grid.build(pop, pop.r, reach, 0.0);
+    HeadTailGuiding term(GuidingCase::Adhesion, g);
+    BodyAxes ax;
+    compute_body_axes(pop, pop.r, 0, pop.cells(), ax, m.rules);
+    const ForceContext ctx{pop, pop.r, ax, nullptr};
+    Positions alone = Positions::Zero(pop.r.rows(), 2), prepared = alone;
+    term.add(ctx, 0, pop.cells(), alone);  // without prepare(): a grid of its own for the call
+    term.prepare(ctx);
+    for (int first = 0; first < pop.cells(); first += 5) term.add(ctx, first, std::min(pop.cells(), first + 5), prepared);
+    const Positions ref = adhesion_brute_force(pop, g);
+    CHECK(ref.cwiseAbs().maxCoeff() > 1e-12);
+    CHECK((alone - ref).cwiseAbs().maxCoeff() == 0);
+    CHECK((prepared - ref).cwiseAbs().maxCoeff() == 0);
+  }
+  SUBCASE("a jittered periodic crowd in both directions, one end segment stretched across it") {
+    m.domain.periodic = true;
+    m.domain.side = std::sqrt(300 / 5e10);
+    const GuidingGeometry g = GuidingGeometry::from(m);
+    Rng rng(8);
+    Population pop = init::random(m.cell, 300, m.domain.side, false, rng);
+    for (int p = 0; p < pop.particles(); ++p) pop.r(p, 0) += rng.uniform(-0.5, 0.5) * m.cell.W;
+    pop.r(N - 1, 1) += 20e-6;
+    HeadTailGuiding term(GuidingCase::Adhesion, g);
+    BodyAxes ax;
+    compute_body_axes(pop, pop.r, 0, pop.cells(), ax, m.rules);
+    const ForceContext ctx{pop, pop.r, ax, nullptr};
+    term.prepare(ctx);
     Positions F = Positions::Zero(pop.r.rows(), 2);
-    term.add(ForceContext{pop, pop.r, ax, &grid}, 0, pop.cells(), F);
-    return F;
-  };
-  const Positions bins = with(g.outer), one_bin = with(1.0);  // reach 1 m: one bin, candidates by id
-  CHECK(bins.cwiseAbs().maxCoeff() > 1e-12);
-  CHECK((bins - one_bin).cwiseAbs().maxCoeff() == 0);
+    term.add(ctx, 0, pop.cells(), F);
+    const Positions ref = adhesion_brute_force(pop, g);
+    CHECK(ref.cwiseAbs().maxCoeff() > 1e-12);
+    CHECK((F - ref).cwiseAbs().maxCoeff() == 0);
+  }
+}
+
+TEST_CASE("Model: guiding does not widen the shared broad phase, which stays at the contacts' reach") {
+  ModelParams m;
+  m.domain.periodic = true;
+  m.domain.side = std::sqrt(300 / 5e10);
+  Rng rng(8);
+  const Population pop = init::random(m.cell, 300, m.domain.side, false, rng);
+  Model plain(m);
+  m.law_values["guiding.active_following"] = 1;
+  Model guided(m);
+  Positions F;
+  plain.forces(pop, pop.r, F);
+  guided.forces(pop, pop.r, F);
+  CHECK(guided.neighbour_list().grid().bin_size() == plain.neighbour_list().grid().bin_size());
 }
 
 TEST_CASE("Model::velocity: 1 and 2 threads bit-identical; the prepared list equals a term used alone") {

@@ -14,10 +14,12 @@ Model::Model(const ModelParams& params)
     std::unique_ptr<ForceTerm> term = law->make(p_);
     if (!term) continue;  // a mobility rule (LateralRestriction)
     if (term->needs_grid()) {
-      grid_needed_ = true;
-      grid_reach_ = std::max(grid_reach_, term->reach());
+      if (!term->own_broad_phase()) {
+        grid_needed_ = true;
+        grid_reach_ = std::max(grid_reach_, term->reach());
+      }
       pairs_needed_ |= term->uses_pairs();
-      between_cells_.push_back(term.get());  // only the terms that read the broad phase act between cells
+      between_cells_.push_back(term.get());  // only the terms that read a broad phase act between cells
     }
     if (!biofilm_term_ && term->biofilm()) biofilm_term_ = term.get();
     terms_.push_back(std::move(term));

@@ -97,8 +97,38 @@ VecD<D> HeadTailGuiding::force(const HeadTailPair<D>& p) const {
   return (-g_.magnitude(p.d) / p.d) * p.delta;  // delta points from the tail to the head: pull the head back
 }
 
+std::vector<int> end_segments(const Population& pop) {
+  const int spc = pop.N - 1;
+  std::vector<int> s;
+  s.reserve(static_cast<size_t>(2 * pop.cells()));
+  for (int c = 0; c < pop.cells(); ++c) {
+    s.push_back(c * spc);
+    if (spc > 1) s.push_back(c * spc + spc - 1);
+  }
+  return s;
+}
+
+void HeadTailGuiding::prepare(const ForceContext& ctx) {
+  built_for_ = nullptr;
+  if (ctx.pop.N < 2) return;
+  const size_t ends = static_cast<size_t>(ctx.pop.cells()) * (ctx.pop.N > 2 ? 2 : 1);
+  if (ends_.size() != ends) ends_ = end_segments(ctx.pop);  // (they depend only on the shape)
+  grid_.build(ctx.pop, ctx.r, g_.end(), g_.box, &ends_);
+  built_for_ = ctx.r.data();
+  rows_ = ctx.r.rows();
+}
+
 void HeadTailGuiding::add(const ForceContext& ctx, int first, int last, Positions& F) const {
-  with_dim(ctx.r.cols(), [&](auto D) { add_forces<D.value>(ctx, first, last, F); });
+  if (ctx.pop.N < 2) return;
+  NeighbourGrid local;
+  const NeighbourGrid* grid = &grid_;
+  if (built_for_ != ctx.r.data() || rows_ != ctx.r.rows()) {  // used without prepare() at this state
+    const std::vector<int> ends = end_segments(ctx.pop);
+    local.build(ctx.pop, ctx.r, g_.end(), g_.box, &ends);
+    grid = &local;
+  }
+  const ForceContext own{ctx.pop, ctx.r, ctx.axes, grid, ctx.biofilm, nullptr};
+  with_dim(ctx.r.cols(), [&](auto D) { add_forces<D.value>(own, first, last, F); });
 }
 
 template <int D>
@@ -136,7 +166,8 @@ std::vector<Key<ModelParams>> GuidingLaw::keys() const {
 void HeadEngagement::engaged(const Population& pop, std::vector<char>& out) {
   out.assign(static_cast<size_t>(pop.cells()), 0);
   if (pop.N < 2 || pop.cells() == 0) return;
-  grid_.build(pop, pop.r, g_.end(), g_.box);
+  const std::vector<int> ends = end_segments(pop);
+  grid_.build(pop, pop.r, g_.end(), g_.box, &ends);
   with_dim(pop.r.cols(), [&](auto D) {
     for (int c = 0; c < pop.cells(); ++c)
       for_each_partner<D.value>(pop, pop.r, grid_, g_, c, Role::Head, [&](const HeadTailPair<D.value>& p) {

@@ -70,11 +70,16 @@ class ForceTerm {
                               std::vector<double>& /*out*/) const {
     return false;
   }
-  // Whether add() reads ctx.grid (the broad phase is built only when some term does), and the
-  // largest segment distance at which it acts (the grid finds every pair closer than the largest
-  // reach of the scene's terms).
+  // Whether it acts between cells through a broad phase: ctx.grid (built only when some term
+  // reads it) or, with own_broad_phase(), one of its own; and the largest segment distance at
+  // which it acts (the shared grid finds every pair closer than the largest reach of the terms
+  // that read it).
   virtual bool needs_grid() const { return false; }
   virtual double reach() const { return 0; }
+  // A term between cells (needs_grid) that builds its own broad phase in prepare() over the few
+  // segments it acts on and never reads ctx.grid: the shared grid is neither built nor widened
+  // for its reach (HeadTailGuiding: heads and tails only, docs/NUMERICS.md "Kernel cost").
+  virtual bool own_broad_phase() const { return false; }
   // Whether it reads ctx.list's candidate pairs (the Model then keeps them with the grid).
   virtual bool uses_pairs() const { return false; }
   // The stiff integrator's share of the term's forces between cells (docs/MODEL.md D74): adds to

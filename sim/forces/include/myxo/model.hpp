@@ -95,6 +95,8 @@ class Model {
   const ModelParams& params() const { return p_; }
   std::vector<std::string> term_names() const;
   int evaluations() const { return evaluations_; }
+  // The shared broad phase (D73): built for the terms that read ctx.grid, at their largest reach.
+  const NeighbourList& neighbour_list() const { return list_; }
 
  private:
   void size_buffers(const Positions& r);  // F_ and axes_ shaped as r

@@ -20,8 +20,11 @@ class NeighbourGrid {
   static constexpr double kMargin = 1 + 1e-9;  // relative margin of the pre-filter and the bins
 
   // box > 0: periodic square of that side; box <= 0: open plane. r has 2 or 3 columns; the bins
-  // are in x, y (in 3D: the substrate plane).
-  void build(const Population& pop, const Positions& r, double reach, double box);
+  // are in x, y (in 3D: the substrate plane). members (ascending segment ids, nullptr: all): only
+  // these segments are binned and found, and only they may be visited (the bins, the long
+  // segments and the statistics that size them are theirs alone; HeadTailGuiding's poles).
+  void build(const Population& pop, const Positions& r, double reach, double box,
+             const std::vector<int>* members = nullptr);
 
   // Calls fn(q) for every segment q that may come within the reach of segment s (s included):
   // the short segments in s's bins, then the long ones. No geometric filter.

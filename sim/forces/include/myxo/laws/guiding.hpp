@@ -94,7 +94,11 @@ class HeadTailGuiding final : public ForceTerm {
   HeadTailGuiding(GuidingCase c, const GuidingGeometry& g) : case_(c), g_(g) {}
   std::string name() const override;
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
+  // Its broad phase: a grid over the two end segments of every cell (the only ones that can be a
+  // head or a tail), built at ctx.r with the law's reach. add() without it builds one itself.
+  void prepare(const ForceContext& ctx) override;
   bool needs_grid() const override { return true; }
+  bool own_broad_phase() const override { return true; }
   double reach() const override { return g_.end(); }
  private:
   // The force on the head segment of a pair: k^g (d - W) towards the tail, zero outside the range.
@@ -104,7 +108,15 @@ class HeadTailGuiding final : public ForceTerm {
   void add_forces(const ForceContext& ctx, int first, int last, Positions& F) const;
   GuidingCase case_;
   GuidingGeometry g_;
+  NeighbourGrid grid_;
+  std::vector<int> ends_;  // end_segments() of the population last prepared
+  const double* built_for_ = nullptr;  // ctx.r.data() of the evaluation grid_ was built at
+  long rows_ = 0;
 };
+
+// The end segments of every cell (0 and N-2: a head or a tail whichever way the cell glides),
+// ascending: the members of the guiding broad phase.
+std::vector<int> end_segments(const Population& pop);
 
 // A registered guiding law: its name, its case and its switch (a Boolean key); the three law files
 // (laws/head_tail_adhesion.cpp, active_following.cpp, passive_following.cpp) are instances.
