@@ -2,7 +2,9 @@
 // Dense LU with partial pivoting of many small square blocks (Rosenbrock's one block per cell):
 // factors and pivots in one contiguous array each, the block size a template parameter for the
 // sizes the model has (2D and 3D cells of N = 2 and N = 10), so the loops are unrolled and
-// vectorised. Eigen's dynamic-size PartialPivLU spent ~30% of a Movie 2.6 run in its blocked
+// vectorised: each block is factored and solved on a local copy (no alias the compiler must
+// check), with the same operations per element in the same order as the run-time-size path
+// (trajectories were bit-identical before and after the change: docs/NUMERICS.md "Kernel cost"). Eigen's dynamic-size PartialPivLU spent ~30% of a Movie 2.6 run in its blocked
 // kernels and triangular solves for 20 x 20 blocks (docs/NUMERICS.md "Kernel cost"). A zero pivot
 // gives non-finite factors, as Eigen's does: the integrator rejects such a step.
 #include <vector>
