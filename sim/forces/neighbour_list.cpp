@@ -4,21 +4,34 @@
 
 namespace myxo {
 
-bool NeighbourList::moved_too_far(const Positions& r, double box) const {
-  if (ref_.rows() != r.rows() || ref_.cols() != r.cols()) return true;
-  const double lim2 = 0.25 * skin_ * skin_, half = 0.5 * box;
-  const int D = static_cast<int>(r.cols());
-  for (Eigen::Index p = 0; p < r.rows(); ++p) {
+namespace {
+
+// Whether some particle of r (n rows of D coordinates, row-major) is more than sqrt(lim2) from its
+// row of ref. The displacement is taken per coordinate as in the general loop this replaces
+// (minimum image in x, y when periodic: whole cells are shifted by the box, wrap_cells_into_box).
+template <int D>
+bool any_beyond(const double* __restrict r, const double* __restrict ref, Eigen::Index n, double lim2, double box) {
+  const double half = 0.5 * box;
+  for (Eigen::Index p = 0; p < n; ++p) {
     double d2 = 0;
     for (int k = 0; k < D; ++k) {
-      double d = r(p, k) - ref_(p, k);
-      // Whole cells are shifted by the box (wrap_cells_into_box): the minimum image.
+      double d = r[p * D + k] - ref[p * D + k];
       if (box > 0 && k < 2 && std::abs(d) > half) d -= box * std::nearbyint(d / box);
       d2 += d * d;
     }
     if (!(d2 <= lim2)) return true;  // also a non-finite position
   }
   return false;
+}
+
+}  // namespace
+
+bool NeighbourList::moved_too_far(const Positions& r, double box) const {
+  if (ref_.rows() != r.rows() || ref_.cols() != r.cols()) return true;
+  const double lim2 = 0.25 * skin_ * skin_;
+  if (r.cols() == 2) return any_beyond<2>(r.data(), ref_.data(), r.rows(), lim2, box);
+  if (r.cols() == 3) return any_beyond<3>(r.data(), ref_.data(), r.rows(), lim2, box);
+  return true;
 }
 
 template <int D>
