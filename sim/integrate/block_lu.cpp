@@ -8,42 +8,12 @@ namespace myxo {
 
 namespace {
 
-// factor() for kN > 0 on a local copy with the elimination steps unrolled: constant trip counts,
-// no possible alias between columns, the same operations per element in the same order.
+// In place: A (n x n, column-major) = P L U, with n = kN when kN > 0 (constant trip counts, the
+// elimination steps unrolled) and n_runtime otherwise.
 template <int kN>
-void factor_fixed(double* __restrict A, int* __restrict piv) {
-  double M[kN * kN];
-  for (int k = 0; k < kN * kN; ++k) M[k] = A[k];
-#pragma GCC unroll 32
-  for (int k = 0; k < kN; ++k) {
-    int p = k;
-    double best = std::abs(M[k + k * kN]);
-    for (int i = k + 1; i < kN; ++i)
-      if (std::abs(M[i + k * kN]) > best) {
-        best = std::abs(M[i + k * kN]);
-        p = i;
-      }
-    piv[k] = p;
-    if (p != k)
-      for (int j = 0; j < kN; ++j) std::swap(M[k + j * kN], M[p + j * kN]);
-    const double inv = 1.0 / M[k + k * kN];
-    for (int i = k + 1; i < kN; ++i) M[i + k * kN] *= inv;
-    for (int j = k + 1; j < kN; ++j) {
-      const double a = M[k + j * kN];
-      for (int i = k + 1; i < kN; ++i) M[i + j * kN] -= M[i + k * kN] * a;
-    }
-  }
-  for (int k = 0; k < kN * kN; ++k) A[k] = M[k];
-}
-
-// In place: A (n x n, column-major) = P L U. kN > 0 fixes n at compile time.
-template <int kN>
-void factor(double* A, int* piv, int n_runtime) {
-  if constexpr (kN > 0) {
-    factor_fixed<kN>(A, piv);
-    return;
-  }
+void eliminate(double* __restrict A, int* __restrict piv, int n_runtime) {
   const int n = kN > 0 ? kN : n_runtime;
+#pragma GCC unroll 32
   for (int k = 0; k < n; ++k) {
     int p = k;
     double best = std::abs(A[k + k * n]);
@@ -59,57 +29,56 @@ void factor(double* A, int* piv, int n_runtime) {
     for (int i = k + 1; i < n; ++i) A[i + k * n] *= inv;
     for (int j = k + 1; j < n; ++j) {
       const double a = A[k + j * n];
-      double* col = A + j * n;
-      const double* l = A + k * n;
-      for (int i = k + 1; i < n; ++i) col[i] -= l[i] * a;
+      for (int i = k + 1; i < n; ++i) A[i + j * n] -= A[i + k * n] * a;
     }
   }
 }
 
-// kN > 0: on a local copy of x with both loops unrolled, so that every inner loop has a constant
-// trip count and no possible alias with A: vectorised without run-time checks. The same operations
-// on each element in the same order as the loop below: bit-identical results.
+// x <- (P L U)^-1 x for the factors of eliminate(), n as there.
 template <int kN>
-void solve_fixed(const double* __restrict A, const int* __restrict piv, double* __restrict x) {
-  double v[kN];
-  for (int k = 0; k < kN; ++k) v[k] = x[k];
-  for (int k = 0; k < kN; ++k)
-    if (piv[k] != k) std::swap(v[k], v[piv[k]]);
-#pragma GCC unroll 32
-  for (int j = 0; j < kN; ++j) {  // L y = P x (unit lower), by columns
-    const double xj = v[j];
-    const double* l = A + j * kN;
-    for (int i = j + 1; i < kN; ++i) v[i] -= l[i] * xj;
-  }
-#pragma GCC unroll 32
-  for (int j = kN - 1; j >= 0; --j) {  // U x = y, by columns
-    const double* u = A + j * kN;
-    v[j] /= u[j];
-    const double xj = v[j];
-    for (int i = 0; i < j; ++i) v[i] -= u[i] * xj;
-  }
-  for (int k = 0; k < kN; ++k) x[k] = v[k];
-}
-
-template <int kN>
-void solve(const double* A, const int* piv, double* x, int n_runtime) {
-  if constexpr (kN > 0) {
-    solve_fixed<kN>(A, piv, x);
-    return;
-  }
+void substitute(const double* __restrict A, const int* __restrict piv, double* __restrict x, int n_runtime) {
   const int n = kN > 0 ? kN : n_runtime;
   for (int k = 0; k < n; ++k)
     if (piv[k] != k) std::swap(x[k], x[piv[k]]);
+#pragma GCC unroll 32
   for (int j = 0; j < n; ++j) {  // L y = P x (unit lower), by columns
     const double xj = x[j];
     const double* l = A + j * n;
     for (int i = j + 1; i < n; ++i) x[i] -= l[i] * xj;
   }
+#pragma GCC unroll 32
   for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
     const double* u = A + j * n;
     x[j] /= u[j];
     const double xj = x[j];
     for (int i = 0; i < j; ++i) x[i] -= u[i] * xj;
+  }
+}
+
+// kN > 0: on a local copy, so that the compiler sees a small array of known size that nothing
+// else can alias and vectorises the constant-count loops without run-time checks; the same
+// operations on each element in the same order as at a run-time size.
+template <int kN>
+void factor(double* A, int* piv, int n_runtime) {
+  if constexpr (kN > 0) {
+    double M[kN * kN];
+    for (int k = 0; k < kN * kN; ++k) M[k] = A[k];
+    eliminate<kN>(M, piv, kN);
+    for (int k = 0; k < kN * kN; ++k) A[k] = M[k];
+  } else {
+    eliminate<0>(A, piv, n_runtime);
+  }
+}
+
+template <int kN>
+void solve(const double* A, const int* piv, double* x, int n_runtime) {
+  if constexpr (kN > 0) {
+    double v[kN];
+    for (int k = 0; k < kN; ++k) v[k] = x[k];
+    substitute<kN>(A, piv, v, kN);
+    for (int k = 0; k < kN; ++k) x[k] = v[k];
+  } else {
+    substitute<0>(A, piv, x, n_runtime);
   }
 }
 
