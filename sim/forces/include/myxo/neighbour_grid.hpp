@@ -22,7 +22,7 @@ class NeighbourGrid {
   // box > 0: periodic square of that side; box <= 0: open plane. r has 2 or 3 columns; the bins
   // are in x, y (in 3D: the substrate plane). members (ascending segment ids, nullptr: all): only
   // these segments are binned and found, and only they may be visited (the bins, the long
-  // segments and the statistics that size them are theirs alone; HeadTailGuiding's poles).
+  // segments and the statistics that size them are theirs alone; HeadTailGuiding's end segments).
   void build(const Population& pop, const Positions& r, double reach, double box,
              const std::vector<int>* members = nullptr);
 
