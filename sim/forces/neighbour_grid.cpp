@@ -134,8 +134,9 @@ void NeighbourGrid::build(const Population& pop, const Positions& r, double reac
   const int nshort = start_[nb];
   sorted_.resize(nshort);
   std::vector<int> fill(start_.begin(), start_.end() - 1);
-  for (int s = 0; s < nseg; ++s)
+  each([&](int s) {
     if (bin_of[s] >= 0) sorted_[fill[bin_of[s]]++] = s;  // stable: ascending segment id per bin
+  });
   slot_of_.assign(nseg, -1);
   for (int k = 0; k < nshort; ++k) slot_of_[sorted_[k]] = k;
   for (auto* v : {&mx_sorted_, &my_sorted_, &hl_sorted_}) v->resize(nshort);

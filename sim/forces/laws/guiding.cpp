@@ -108,12 +108,19 @@ std::vector<int> end_segments(const Population& pop) {
   return s;
 }
 
+namespace {
+// end_segments(pop) in `cache`, recomputed only when the population's shape changed.
+const std::vector<int>& cached_ends(const Population& pop, std::vector<int>& cache) {
+  const size_t n = static_cast<size_t>(pop.cells()) * (pop.N > 2 ? 2 : 1);
+  if (cache.size() != n) cache = end_segments(pop);
+  return cache;
+}
+}  // namespace
+
 void HeadTailGuiding::prepare(const ForceContext& ctx) {
   built_for_ = nullptr;
   if (ctx.pop.N < 2) return;
-  const size_t ends = static_cast<size_t>(ctx.pop.cells()) * (ctx.pop.N > 2 ? 2 : 1);
-  if (ends_.size() != ends) ends_ = end_segments(ctx.pop);  // (they depend only on the shape)
-  grid_.build(ctx.pop, ctx.r, g_.end(), g_.box, &ends_);
+  grid_.build(ctx.pop, ctx.r, g_.end(), g_.box, &cached_ends(ctx.pop, ends_));
   built_for_ = ctx.r.data();
   rows_ = ctx.r.rows();
 }
@@ -166,8 +173,7 @@ std::vector<Key<ModelParams>> GuidingLaw::keys() const {
 void HeadEngagement::engaged(const Population& pop, std::vector<char>& out) {
   out.assign(static_cast<size_t>(pop.cells()), 0);
   if (pop.N < 2 || pop.cells() == 0) return;
-  const std::vector<int> ends = end_segments(pop);
-  grid_.build(pop, pop.r, g_.end(), g_.box, &ends);
+  grid_.build(pop, pop.r, g_.end(), g_.box, &cached_ends(pop, ends_));
   with_dim(pop.r.cols(), [&](auto D) {
     for (int c = 0; c < pop.cells(); ++c)
       for_each_partner<D.value>(pop, pop.r, grid_, g_, c, Role::Head, [&](const HeadTailPair<D.value>& p) {

@@ -150,6 +150,7 @@ class HeadEngagement {
  private:
   GuidingGeometry g_;
   NeighbourGrid grid_;
+  std::vector<int> ends_;  // end_segments() of the population last seen
 };
 
 }  // namespace myxo
