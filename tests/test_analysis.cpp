@@ -304,3 +304,99 @@ TEST_CASE("milling order: 1 for a rigidly turning ring, 0 for a translated one, 
   still.velocity.clear();
   CHECK_THROWS_AS(milling_order(still, cl), std::invalid_argument);
 }
+
+namespace {
+
+// Appends `cells` straight cells tangent to the arc of radius R about (cx, cy) from angle 0 to
+// `arc` (rad), heading anticlockwise, with velocities of a rigid rotation at omega about the
+// centre; then `stream` straight cells in a row along +x from (x0, y0), translating at v along x.
+void add_arc_and_stream(Frame& f, int cells, double R, double cx, double cy, double arc, double omega, int stream,
+                        double x0, double y0, double v) {
+  const double pi = 3.14159265358979323846;
+  for (int c = 0; c < cells; ++c) {
+    const double phi = arc * (c + 0.5) / cells;
+    myxo::test::add_cell(f, cx + R * std::cos(phi), cy + R * std::sin(phi), phi + pi / 2);
+    for (int i = 0; i < f.N; ++i) {
+      const size_t p = f.position.size() - 2 * static_cast<size_t>(f.N - i);
+      f.velocity.push_back(-omega * (f.position[p + 1] - cy));
+      f.velocity.push_back(omega * (f.position[p] - cx));
+    }
+  }
+  for (int c = 0; c < stream; ++c) {
+    myxo::test::add_cell(f, x0 + (c + 1) * 5 * um, y0, 0.0);
+    for (int i = 0; i < f.N; ++i) {
+      f.velocity.push_back(v);
+      f.velocity.push_back(0.0);
+    }
+  }
+}
+
+// All cells of f as one touching group, as a stream joining them would make them.
+Clusters one_group(const Frame& f) {
+  Clusters cl;
+  cl.label.assign(static_cast<size_t>(f.cells()), 0);
+  cl.size = {f.cells()};
+  cl.count = 1;
+  return cl;
+}
+
+}  // namespace
+
+TEST_CASE("a cell's centre of rotation: exact for a rigid rotation, none for a straight path (D77)") {
+  const Frame f = ring(50 * um, 50 * um, true);
+  RotationOptions opt;
+  for (int c = 0; c < 12; ++c) {
+    double x[2];
+    REQUIRE(rotation_centre(f, c, opt, x));
+    CHECK(std::hypot(x[0] - 50 * um, x[1] - 50 * um) < 1e-12);
+  }
+  double x[2];
+  CHECK_FALSE(rotation_centre(ring(50 * um, 50 * um, false), 0, opt, x));  // translation: parallel velocities
+  CHECK_FALSE(rotation_centre(f, 12, opt, x));                            // a loose cell: no velocity
+  opt.max_radius = 9 * um;  // the ring's centre lies 10 um from its cells
+  CHECK_FALSE(rotation_centre(f, 0, opt, x));
+  // Across the periodic corner: the same centre, within the box of particle 0's image.
+  const Frame wrapped = ring(1 * um, 1 * um, true, 100 * um);
+  REQUIRE(rotation_centre(wrapped, 6, RotationOptions{}, x));
+  const double dx = std::remainder(x[0] - 1 * um, 100 * um), dy = std::remainder(x[1] - 1 * um, 100 * um);
+  CHECK(std::hypot(dx, dy) < 1e-12);
+}
+
+TEST_CASE("a stream joining two turning rings: split into two aggregates by their centres (D77)") {
+  Frame f = empty_frame(10);
+  myxo::test::add_turning_ring(f, 12, 10 * um, 30 * um, 50 * um, 0, 0.01);
+  myxo::test::add_turning_ring(f, 12, 10 * um, 90 * um, 50 * um, 0, -0.01);  // turning the other way
+  add_arc_and_stream(f, 0, 0, 0, 0, 0, 0, 8, 37 * um, 50 * um, 1e-7);      // x = 42..77 um, gliding
+  const Clusters cl = one_group(f);
+  REQUIRE(milling_order(f, cl).at(0) < 0.5);  // the whole group does not turn about its centroid
+  const Rotation r = find_rotating(f, cl);
+  CHECK(r.aggregates == 2);
+  CHECK(r.split_aggregates == 2);
+  CHECK(r.rotating_fraction == doctest::Approx(24.0 / 32));
+  RotationOptions whole;
+  whole.split = false;
+  CHECK(find_rotating(f, cl, whole).aggregates == 0);  // what D77 measured before the split
+  RotationOptions small;
+  small.min_cells = 13;  // each ring holds 12
+  CHECK(find_rotating(f, cl, small).aggregates == 0);
+}
+
+TEST_CASE("a curved stream turns about a point outside itself: not an aggregate (D77)") {
+  // 14 cells along a third of a circle of radius 10 um, moving along it, and a straight stream.
+  Frame f = empty_frame(10);
+  add_arc_and_stream(f, 14, 10 * um, 50 * um, 50 * um, 2.0944, 0.01, 10, 60 * um, 40 * um, 1e-7);
+  const Clusters cl = one_group(f);
+  REQUIRE(milling_order(f, cl).at(0) < 0.5);
+  CHECK(find_rotating(f, cl).aggregates == 0);
+  // The same arc's cells alone turn about their centroid enough (milling >= 0.5): only the
+  // offset of their common centre from the centroid rejects them.
+  Clusters arc = one_group(f);
+  for (int c = 14; c < f.cells(); ++c) arc.label[static_cast<size_t>(c)] = -1;
+  arc.size = {14};
+  REQUIRE(milling_order(f, arc).at(0) >= 0.5);
+  RotationOptions loose;
+  loose.max_offset = 100;
+  const Rotation r = find_rotating(f, cl, loose);
+  CHECK(r.aggregates == 1);
+  CHECK(r.rotating_fraction == doctest::Approx(14.0 / 24));
+}

@@ -251,6 +251,8 @@ AnalyzeSummary analyze_trajectory(const std::string& h5_path, const AnalyzeOptio
     if (s.rotation_frames > 0)
       j["rotating_aggregates"] = {{"min_cells", RotationOptions{}.min_cells},
                                   {"min_milling_order", RotationOptions{}.min_order},
+                                  {"split_centre_gap_um", RotationOptions{}.centre_gap * 1e6},
+                                  {"split_max_offset", RotationOptions{}.max_offset},
                                   {"mean_rotating_fraction", s.mean_rotating_fraction},
                                   {"final_aggregates", s.final_rotating_aggregates},
                                   {"final_rotating_fraction", s.final_rotating_fraction}};

@@ -124,12 +124,31 @@ struct RotationOptions {
   // orientation, since the trapped and bent cells of a real aggregate break 4.2's chain of
   // neighbours within 30 degrees (D77).
   ClusterOptions contact{Orientation::LeadingSegment, -1, 3.14159265358979323846};
+  // A touching group that does not turn as a whole (a stream joining two aggregates) is split by
+  // the cells' own centres of rotation (D77): where at least min_cells centres of the group lie
+  // within centre_gap of one another (DBSCAN), their cells are a candidate. A candidate counts
+  // when it holds min_cells cells, has milling order min_order and turns about itself: the mean of
+  // its centres lies within max_offset x the mean distance of its particles from its centroid (a
+  // curved stream turns about a point outside itself).
+  bool split = true;
+  double centre_gap = 2.5e-6;  // m, half a cell length
+  double max_offset = 0.5;
+  double max_radius = 20e-6;   // m: a centre farther from its cell's centroid is no centre
+  double min_spread = 0.01;    // smallest eigenvalue / trace of sum |v|^2 t t^T: the path bends
 };
 struct Rotation {
-  int aggregates = 0;            // clusters with >= min_cells cells and milling order >= min_order
+  int aggregates = 0;            // rotating aggregates: touching groups with >= min_cells cells and
+                                 // milling order >= min_order, and the candidates split from others
   double rotating_fraction = 0;  // cells in them / cells
+  int split_aggregates = 0;      // of aggregates: those split from a touching group
 };
-// Of the given clusters (min_cells, min_order of opt; opt.contact unused).
+// A cell's centre of rotation: where the normals to its particles' velocities meet (least
+// squares, weights |v|^2; exact for a rigid motion), in the frame's coordinates next to its
+// particle 0. False when the velocity directions barely change along the cell (a straight path:
+// smallest eigenvalue of sum v v^T below min_spread of its trace) or the centre lies farther than
+// max_radius from the cell's centroid. Needs Frame::velocity.
+bool rotation_centre(const Frame& f, int cell, const RotationOptions& opt, double centre[2]);
+// Of the given clusters (every option of opt but opt.contact).
 Rotation find_rotating(const Frame& f, const Clusters& cl, const RotationOptions& opt = {});
 // Of the frame's touching cells (find_clusters with opt.contact).
 Rotation find_rotating(const Frame& f, const RotationOptions& opt = {});
