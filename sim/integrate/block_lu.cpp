@@ -26,6 +26,7 @@ void eliminate(double* __restrict A, int* __restrict piv, int n_runtime) {
     if (p != k)
       for (int j = 0; j < n; ++j) std::swap(A[k + j * n], A[p + j * n]);
     const double inv = 1.0 / A[k + k * n];
+    A[k + k * n] = inv;  // U's diagonal is kept as its reciprocal: substitute multiplies
     for (int i = k + 1; i < n; ++i) A[i + k * n] *= inv;
     for (int j = k + 1; j < n; ++j) {
       const double a = A[k + j * n];
@@ -49,7 +50,7 @@ void substitute(const double* __restrict A, const int* __restrict piv, double* _
 #pragma GCC unroll 32
   for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
     const double* u = A + j * n;
-    x[j] /= u[j];
+    x[j] *= u[j];  // u[j] holds 1 / U(j, j): a product, not a division, on the chain of the solve
     const double xj = x[j];
     for (int i = 0; i < j; ++i) x[i] -= u[i] * xj;
   }

@@ -22,7 +22,8 @@ class BlockLU {
 
  private:
   int nb_ = 0, blocks_ = 0;
-  std::vector<double> lu_;  // per block: L (unit, below the diagonal) and U, column-major
+  std::vector<double> lu_;  // per block: L (unit, below the diagonal) and U, column-major, with
+                            // 1 / U(j, j) in place of U's diagonal
   std::vector<int> piv_;    // per block: the row swapped with row k at step k
 };
 
