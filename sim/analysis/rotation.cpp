@@ -126,7 +126,9 @@ namespace {
 // group within centre_gap (itself included), cores that close are one candidate, and a non-core
 // centre joins the lowest core within centre_gap. (Single linkage alone chains the scattered
 // centres of a curved stream.) Candidates of at least min_cells cells are labelled, by their
-// lowest cell index.
+// lowest cell index. A group's centres are unwrapped next to its first one (as milling_order
+// unwraps its particles) and their close pairs found by a sweep along x: O(n log n) for a frame of
+// 10,000 rods, not all pairs.
 Clusters split_by_centres(const Frame& f, const Clusters& cl, const std::vector<char>& split, const RotationOptions& opt,
                           std::vector<double>& cx, std::vector<double>& cy) {
   struct Centre {
@@ -134,29 +136,41 @@ Clusters split_by_centres(const Frame& f, const Clusters& cl, const std::vector<
     double x, y;
   };
   std::vector<Centre> cen;  // the cells of the marked groups that have a centre, by cell index
+  std::vector<double> ref(2 * static_cast<size_t>(cl.count), 0);
+  std::vector<char> seen(static_cast<size_t>(cl.count), 0);
   for (int c = 0; c < f.cells(); ++c) {
     const int l = cl.label[static_cast<size_t>(c)];
     double x[2];
-    if (l >= 0 && split[static_cast<size_t>(l)] && rotation_centre(f, c, opt, x)) cen.push_back({c, l, x[0], x[1]});
+    if (l < 0 || !split[static_cast<size_t>(l)] || !rotation_centre(f, c, opt, x)) continue;
+    const size_t L = static_cast<size_t>(l);
+    if (!seen[L]) {
+      seen[L] = 1;
+      ref[2 * L] = x[0];
+      ref[2 * L + 1] = x[1];
+    }
+    cen.push_back({c, l, image(f, x[0], ref[2 * L], 0), image(f, x[1], ref[2 * L + 1], 1)});
   }
   const size_t n = cen.size();
-  const double gap2 = opt.centre_gap * opt.centre_gap;
-  auto offset = [&](size_t a, size_t b, int k) {  // centre b minus centre a along k, minimum image
-    const double xa = k == 0 ? cen[a].x : cen[a].y, xb = k == 0 ? cen[b].x : cen[b].y;
-    return image(f, xb, xa, k) - xa;
-  };
-  auto near = [&](size_t a, size_t b) {
-    if (cen[a].group != cen[b].group) return false;
-    const double dx = offset(a, b, 0), dy = offset(a, b, 1);
-    return dx * dx + dy * dy < gap2;
-  };
-  std::vector<int> close(n, 1);  // centres within the gap, itself included
-  for (size_t a = 0; a < n; ++a)
-    for (size_t b = a + 1; b < n; ++b)
-      if (near(a, b)) {
-        ++close[a];
-        ++close[b];
-      }
+  const double gap = opt.centre_gap, gap2 = gap * gap;
+  std::vector<size_t> order(n);
+  for (size_t a = 0; a < n; ++a) order[a] = a;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return cen[a].group != cen[b].group ? cen[a].group < cen[b].group : cen[a].x != cen[b].x ? cen[a].x < cen[b].x : a < b;
+  });
+  std::vector<std::pair<size_t, size_t>> pairs;  // (lower index, higher index), closer than the gap
+  for (size_t u = 0; u < n; ++u)
+    for (size_t v = u + 1; v < n; ++v) {
+      const Centre &A = cen[order[u]], &B = cen[order[v]];
+      if (B.group != A.group || B.x - A.x >= gap) break;
+      if ((B.x - A.x) * (B.x - A.x) + (B.y - A.y) * (B.y - A.y) < gap2)
+        pairs.emplace_back(std::min(order[u], order[v]), std::max(order[u], order[v]));
+    }
+  std::sort(pairs.begin(), pairs.end());  // a fixed order, whatever the sort above did with ties
+  std::vector<int> close(n, 1);           // centres within the gap, itself included
+  for (const auto& [a, b] : pairs) {
+    ++close[a];
+    ++close[b];
+  }
   constexpr size_t kNone = static_cast<size_t>(-1);
   std::vector<size_t> parent(n, kNone);  // union-find over the cores
   for (size_t a = 0; a < n; ++a)
@@ -165,21 +179,21 @@ Clusters split_by_centres(const Frame& f, const Clusters& cl, const std::vector<
     while (parent[a] != a) a = parent[a] = parent[parent[a]];
     return a;
   };
-  for (size_t a = 0; a < n; ++a)
-    for (size_t b = a + 1; b < n; ++b)
-      if (parent[a] != kNone && parent[b] != kNone && near(a, b)) {
-        const size_t ra = root(a), rb = root(b);
-        parent[std::max(ra, rb)] = std::min(ra, rb);  // a root is its component's lowest cell
-      }
-  std::vector<size_t> owner(n, kNone);  // the root of each centre's candidate
-  for (size_t a = 0; a < n; ++a) {
-    if (parent[a] != kNone) {
-      owner[a] = root(a);
-      continue;
+  std::vector<size_t> lowest_core(n, kNone);  // of a non-core centre: the lowest core within the gap
+  for (const auto& [a, b] : pairs) {
+    const bool ca = parent[a] != kNone, cb = parent[b] != kNone;
+    if (ca && cb) {
+      const size_t ra = root(a), rb = root(b);
+      parent[std::max(ra, rb)] = std::min(ra, rb);  // a root is its component's lowest cell
+    } else if (ca) {
+      lowest_core[b] = std::min(lowest_core[b], a);
+    } else if (cb) {
+      lowest_core[a] = std::min(lowest_core[a], b);
     }
-    for (size_t b = 0; b < n && owner[a] == kNone; ++b)
-      if (parent[b] != kNone && near(a, b)) owner[a] = root(b);
   }
+  std::vector<size_t> owner(n, kNone);  // the root of each centre's candidate
+  for (size_t a = 0; a < n; ++a)
+    owner[a] = parent[a] != kNone ? root(a) : lowest_core[a] != kNone ? root(lowest_core[a]) : kNone;
   std::vector<int> members(n, 0), label_of(n, -1);
   for (size_t a = 0; a < n; ++a)
     if (owner[a] != kNone) ++members[owner[a]];
@@ -199,15 +213,13 @@ Clusters split_by_centres(const Frame& f, const Clusters& cl, const std::vector<
     const size_t L = static_cast<size_t>(label_of[r]);
     sub.label[static_cast<size_t>(cen[a].cell)] = label_of[r];
     ++sub.size[L];
-    cx[L] += offset(r, a, 0);  // relative to the candidate's root centre
-    cy[L] += offset(r, a, 1);
+    cx[L] += cen[a].x;
+    cy[L] += cen[a].y;
   }
-  for (size_t a = 0; a < n; ++a)
-    if (label_of[a] >= 0) {  // a is a root: the mean of its candidate's centres
-      const size_t L = static_cast<size_t>(label_of[a]);
-      cx[L] = cen[a].x + cx[L] / sub.size[L];
-      cy[L] = cen[a].y + cy[L] / sub.size[L];
-    }
+  for (size_t L = 0; L < cx.size(); ++L) {
+    cx[L] /= sub.size[L];
+    cy[L] /= sub.size[L];
+  }
   return sub;
 }
 
