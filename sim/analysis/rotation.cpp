@@ -127,8 +127,8 @@ namespace {
 // centre joins the lowest core within centre_gap. (Single linkage alone chains the scattered
 // centres of a curved stream.) Candidates of at least min_cells cells are labelled, by their
 // lowest cell index. A group's centres are unwrapped next to its first one (as milling_order
-// unwraps its particles) and their close pairs found by a sweep along x: O(n log n) for a frame of
-// 10,000 rods, not all pairs.
+// unwraps its particles) and their close pairs found by a sort and a sweep along x, not by all
+// pairs (a frame of 10,000 rods).
 Clusters split_by_centres(const Frame& f, const Clusters& cl, const std::vector<char>& split, const RotationOptions& opt,
                           std::vector<double>& cx, std::vector<double>& cy) {
   struct Centre {
