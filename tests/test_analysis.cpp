@@ -352,7 +352,7 @@ TEST_CASE("a cell's centre of rotation: exact for a rigid rotation, none for a s
   }
   double x[2];
   CHECK_FALSE(rotation_centre(ring(50 * um, 50 * um, false), 0, opt, x));  // translation: parallel velocities
-  CHECK_FALSE(rotation_centre(f, 12, opt, x));                            // a loose cell: no velocity
+  CHECK_FALSE(rotation_centre(f, 12, opt, x));  // a loose cell turns about the centre 30 um away: beyond max_radius
   opt.max_radius = 9 * um;  // the ring's centre lies 10 um from its cells
   CHECK_FALSE(rotation_centre(f, 0, opt, x));
   // Across the periodic corner: the same centre, within the box of particle 0's image.
