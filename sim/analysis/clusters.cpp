@@ -3,10 +3,10 @@
 // clusters are the connected components of >= 2 cells. Uniform grid of segment midpoints.
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "myxo/analysis.hpp"
+#include "union_find.hpp"
 
 namespace myxo::analysis {
 
@@ -36,28 +36,6 @@ double segment_distance2(const double p0[2], const double p1[2], const double q0
   return std::min(std::min(point_segment2(p0, q0, q1), point_segment2(p1, q0, q1)),
                   std::min(point_segment2(q0, p0, p1), point_segment2(q1, p0, p1)));
 }
-
-struct UnionFind {
-  std::vector<int> parent, size;
-  explicit UnionFind(int n) : parent(static_cast<size_t>(n)), size(static_cast<size_t>(n), 1) {
-    std::iota(parent.begin(), parent.end(), 0);
-  }
-  int find(int x) {
-    while (parent[static_cast<size_t>(x)] != x) {
-      parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
-      x = parent[static_cast<size_t>(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (size[static_cast<size_t>(a)] < size[static_cast<size_t>(b)]) std::swap(a, b);
-    parent[static_cast<size_t>(b)] = a;
-    size[static_cast<size_t>(a)] += size[static_cast<size_t>(b)];
-  }
-};
 
 // Geometry shared by the grid and brute-force versions.
 struct Prepared {

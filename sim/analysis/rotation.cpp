@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "myxo/analysis.hpp"
+#include "union_find.hpp"
 
 namespace myxo::analysis {
 
@@ -172,28 +173,22 @@ Clusters split_by_centres(const Frame& f, const Clusters& cl, const std::vector<
     ++close[b];
   }
   constexpr size_t kNone = static_cast<size_t>(-1);
-  std::vector<size_t> parent(n, kNone);  // union-find over the cores
-  for (size_t a = 0; a < n; ++a)
-    if (close[a] >= opt.min_cells) parent[a] = a;
-  auto root = [&](size_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
+  const auto core = [&](size_t a) { return close[a] >= opt.min_cells; };
+  UnionFind cores(static_cast<int>(n));        // only cores are united
   std::vector<size_t> lowest_core(n, kNone);  // of a non-core centre: the lowest core within the gap
   for (const auto& [a, b] : pairs) {
-    const bool ca = parent[a] != kNone, cb = parent[b] != kNone;
-    if (ca && cb) {
-      const size_t ra = root(a), rb = root(b);
-      parent[std::max(ra, rb)] = std::min(ra, rb);  // a root is its component's lowest cell
-    } else if (ca) {
+    if (core(a) && core(b))
+      cores.unite(static_cast<int>(a), static_cast<int>(b));
+    else if (core(a))
       lowest_core[b] = std::min(lowest_core[b], a);
-    } else if (cb) {
+    else if (core(b))
       lowest_core[a] = std::min(lowest_core[a], b);
-    }
   }
-  std::vector<size_t> owner(n, kNone);  // the root of each centre's candidate
-  for (size_t a = 0; a < n; ++a)
-    owner[a] = parent[a] != kNone ? root(a) : lowest_core[a] != kNone ? root(lowest_core[a]) : kNone;
+  std::vector<size_t> owner(n, kNone);  // a representative of each centre's candidate
+  for (size_t a = 0; a < n; ++a) {
+    const size_t c = core(a) ? a : lowest_core[a];
+    if (c != kNone) owner[a] = static_cast<size_t>(cores.find(static_cast<int>(c)));
+  }
   std::vector<int> members(n, 0), label_of(n, -1);
   for (size_t a = 0; a < n; ++a)
     if (owner[a] != kNone) ++members[owner[a]];
