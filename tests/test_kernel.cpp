@@ -128,8 +128,9 @@ TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the sa
     Population pop = crowd(0, box);
     const double skin = NeighbourList::kDefaultSkin;
     NeighbourList list;
-    CHECK(list.update(pop, pop.r, kCell.W, box, true));
-    CHECK_FALSE(list.update(pop, pop.r, kCell.W, box, true));
+    const int gap = same_cell_gap(kCell.W, kCell.l0());  // the contacts' pairs, as the Model asks
+    CHECK(list.update(pop, pop.r, kCell.W, box, true, gap));
+    CHECK_FALSE(list.update(pop, pop.r, kCell.W, box, true, gap));
     // Every particle moved by just under skin/2 in a random direction: pairs 2 x 0.49 skin closer.
     Rng rng(5);
     for (int p = 0; p < pop.particles(); ++p) {
@@ -138,7 +139,7 @@ TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the sa
       pop.r(p, 1) += 0.49 * skin * std::sin(a);
     }
     if (box > 0) pop.r.middleRows(0, pop.N).col(0).array() += box;  // a whole cell wrapped: no move
-    CHECK_FALSE(list.update(pop, pop.r, kCell.W, box, true));
+    CHECK_FALSE(list.update(pop, pop.r, kCell.W, box, true, gap));
     CHECK(list.builds() == 1);
     for (bool ch3 : {false, true}) {
       const SegmentContact sc(kCell.k_c, kCell.W, box, ch3);
@@ -152,14 +153,57 @@ TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the sa
     }
     // The kept list has more candidates than the fresh grid's once-pairs, never fewer.
     NeighbourList tight(0.0);
-    tight.update(pop, pop.r, kCell.W, box, true);
+    tight.update(pop, pop.r, kCell.W, box, true, gap);
     CHECK(list.pairs() > tight.pairs());
     // One particle at least 1.1 - 0.49 = 0.61 skin from where it was built: rebuilt.
     Population far = pop;
     far.r(17, 1) += 1.1 * skin;
-    CHECK(list.update(far, far.r, kCell.W, box, true));
-    CHECK_FALSE(list.update(far, far.r, kCell.W, box, true));
-    CHECK(list.update(far, far.r, 2 * kCell.W, box, true));  // another reach: rebuilt
+    CHECK(list.update(far, far.r, kCell.W, box, true, gap));
+    CHECK_FALSE(list.update(far, far.r, kCell.W, box, true, gap));
+    CHECK(list.update(far, far.r, 2 * kCell.W, box, true, gap));  // another reach: rebuilt
+    CHECK(list.update(far, far.r, 2 * kCell.W, box, true, 3));    // another same-cell gap: rebuilt
+  }
+}
+
+TEST_CASE("Verlet list pairs: exactly the pairs within reach + skin at the build, less near neighbours along a cell") {
+  for (double box : {std::sqrt(150 / 5e10), 0.0}) {
+    for (int gap : {1, 2, 3}) {
+      CAPTURE(box);
+      CAPTURE(gap);
+      const Population pop = crowd(0, box);
+      const double skin = NeighbourList::kDefaultSkin, lim = kCell.W + skin;
+      NeighbourList list;
+      list.update(pop, pop.r, kCell.W, box, true, gap);
+      const int spc = pop.N - 1, nseg = pop.cells() * spc;
+      // Listed: each pair once, under one of its segments, with its row.
+      std::vector<std::vector<char>> listed(static_cast<size_t>(nseg), std::vector<char>(static_cast<size_t>(nseg), 0));
+      for (int s = 0; s < nseg; ++s)
+        for (const NeighbourList::Partner* p = list.begin(s); p != list.end(s); ++p) {
+          CHECK(p->row == pop.segment_row(p->q));
+          CHECK(listed[static_cast<size_t>(std::min(s, p->q))][static_cast<size_t>(std::max(s, p->q))] == 0);
+          listed[static_cast<size_t>(std::min(s, p->q))][static_cast<size_t>(std::max(s, p->q))] = 1;
+        }
+      // Against all pairs, written apart: listed exactly when closer than W + skin (pairs within
+      // 1e-6 of the limit, where rounding may decide, are not asserted) and not near along a cell.
+      long expected = 0, near_cell = 0;
+      for (int x = 0; x < nseg; ++x)
+        for (int y = x + 1; y < nseg; ++y) {
+          const bool same = x / spc == y / spc;
+          const int px = pop.segment_row(x), py = pop.segment_row(y);
+          const Eigen::Vector2d a1 = pop.r.row(px), b1 = pop.r.row(px + 1);
+          const Eigen::Vector2d shift = periodic_shift<2>(a1, Eigen::Vector2d(pop.r.row(py)), box);
+          const ClosestPoints cp = closest_points(a1, b1, Eigen::Vector2d(pop.r.row(py)) + shift,
+                                                  Eigen::Vector2d(pop.r.row(py + 1)) + shift);
+          const double d = std::sqrt(cp.dist2);
+          if (std::abs(d - lim) < 1e-6 * lim) continue;
+          const bool want = d < lim && !(same && std::abs(x % spc - y % spc) < gap);
+          if (want) ++expected;
+          if (same && std::abs(x % spc - y % spc) < gap) near_cell += d < lim;
+          CHECK(static_cast<bool>(listed[static_cast<size_t>(x)][static_cast<size_t>(y)]) == want);
+        }
+      CHECK(expected > 40);                   // the crowd has close pairs between cells too
+      CHECK((gap == 1) == (near_cell == 0));  // and the gap does leave some out
+    }
   }
 }
 

@@ -18,7 +18,10 @@ Model::Model(const ModelParams& params)
         grid_needed_ = true;
         grid_reach_ = std::max(grid_reach_, term->reach());
       }
-      pairs_needed_ |= term->uses_pairs();
+      if (term->uses_pairs()) {
+        pairs_needed_ = true;
+        pair_gap_ = pair_gap_ > 0 ? std::min(pair_gap_, term->pair_gap()) : term->pair_gap();
+      }
       between_cells_.push_back(term.get());  // only the terms that read a broad phase act between cells
     }
     if (!biofilm_term_ && term->biofilm()) biofilm_term_ = term.get();
@@ -43,7 +46,8 @@ void Model::size_buffers(const Positions& r) {
 
 void Model::prepare(const Population& pop, const Positions& r) {
   size_buffers(r);
-  if (grid_needed_) list_.update(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0, pairs_needed_);
+  if (grid_needed_)
+    list_.update(pop, r, grid_reach_, p_.domain.periodic ? p_.domain.side : 0.0, pairs_needed_, std::max(1, pair_gap_));
   const ForceContext ctx = context(pop, r);
   for (const auto& t : terms_) t->prepare(ctx);
   last_valid_ = false;  // F_ and axes_ are about to be overwritten

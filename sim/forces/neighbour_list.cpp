@@ -1,6 +1,9 @@
 #include "myxo/neighbour_list.hpp"
 
 #include <cmath>
+#include <cstdlib>
+
+#include "myxo/segment.hpp"
 
 namespace myxo {
 
@@ -34,31 +37,49 @@ bool NeighbourList::moved_too_far(const Positions& r, double box) const {
   return true;
 }
 
+// The grid's candidates of each segment, kept if within reach + skin (closest points of the
+// segments, minimum image, with the grid's relative margin) and not near along one cell. A
+// non-finite distance is kept, as the narrow phase would see it.
 template <int D>
-void NeighbourList::build_pairs(const Population& pop) {
-  const int nseg = pop.cells() * (pop.N - 1);
+void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
+  using V = VecD<D>;
+  const int spc = pop.N - 1, nseg = pop.cells() * spc;
+  const double lim = (reach_ + skin_) * NeighbourGrid::kMargin, lim2 = lim * lim;
   start_.assign(static_cast<size_t>(nseg) + 1, 0);
   partners_.clear();
   for (int s = 0; s < nseg; ++s) {
+    const int cs = s / spc, is = s - cs * spc, ps = pop.segment_row(s);
+    const V a1 = at<D>(r, ps), b1 = at<D>(r, ps + 1);
     grid_.for_each_candidate_once<D>(s, [&](int q) {
-      if (q != s) partners_.push_back({q, pop.segment_row(q)});
+      if (q == s) return;
+      const int cq = q / spc, iq = q - cq * spc;
+      if (cq == cs && std::abs(is - iq) < gap_) return;
+      const int pq = pop.segment_row(q);
+      const V shift = periodic_shift<D>(a1, at<D>(r, pq), box_);
+      const ClosestPointsD<D> cp = closest_points<D>(a1, b1, at<D>(r, pq) + shift, at<D>(r, pq + 1) + shift);
+      if (cp.dist2 >= lim2) return;
+      partners_.push_back({q, pq});
     });
     start_[static_cast<size_t>(s) + 1] = static_cast<int>(partners_.size());
   }
 }
 
-bool NeighbourList::update(const Population& pop, const Positions& r, double reach, double box, bool pairs) {
-  if (reach == reach_ && box == box_ && (has_pairs_ || !pairs) && !moved_too_far(r, box)) return false;
+bool NeighbourList::update(const Population& pop, const Positions& r, double reach, double box, bool pairs,
+                           int same_cell_gap) {
+  if (reach == reach_ && box == box_ && (has_pairs_ || !pairs) && (!pairs || same_cell_gap == gap_) &&
+      !moved_too_far(r, box))
+    return false;
   grid_.build(pop, r, reach + skin_, box);
   ref_ = r;
   reach_ = reach;
   box_ = box;
   has_pairs_ = pairs;
+  gap_ = same_cell_gap;
   if (pairs) {
     if (r.cols() == 3)
-      build_pairs<3>(pop);
+      build_pairs<3>(pop, r);
     else
-      build_pairs<2>(pop);
+      build_pairs<2>(pop, r);
   } else {
     start_.clear();
     partners_.clear();

@@ -82,6 +82,9 @@ class ForceTerm {
   virtual bool own_broad_phase() const { return false; }
   // Whether it reads ctx.list's candidate pairs (the Model then keeps them with the grid).
   virtual bool uses_pairs() const { return false; }
+  // A term that uses pairs: segments i, j of one cell with |i - j| < pair_gap() never interact,
+  // and the list leaves them out (the least of the terms' gaps if several use pairs).
+  virtual int pair_gap() const { return 1; }
   // The stiff integrator's share of the term's forces between cells (docs/MODEL.md D74): adds to
   // K, for cells [first, last) at ctx.r (after prepare()), an approximation of dF_a/dr_b for
   // particles a, b of one cell that the within-cell Jacobian cannot see. False if it has none.

@@ -118,6 +118,7 @@ class Model {
   bool grid_needed_ = false;  // some term reads the broad phase
   double grid_reach_ = 0;     // the largest reach of the terms that read it (m)
   bool pairs_needed_ = false; // some term reads the list's candidate pairs
+  int pair_gap_ = 0;          // the least pair_gap() of those terms (0: none yet)
   NeighbourList list_;        // the broad phase, kept across evaluations (D73)
   std::vector<std::vector<PairCoupling>> couplings_;  // add_cell_stiffness()'s, per block of cells
   std::vector<const ForceTerm*> between_cells_;  // the terms that read the broad phase (add_cell_stiffness)

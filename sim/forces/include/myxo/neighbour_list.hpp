@@ -5,6 +5,10 @@
 // now were within reach + skin then (each end moved less than skin/2), so the kept grid and pairs
 // hold every pair the fresh grid would: a superset, never a miss. The narrow phase then solves
 // exactly the same contacts, so forces and trajectories do not depend on when the list was built.
+// The pairs are filtered at the build (NUMERICS "Kernel cost"): a pair is kept only if its two
+// segments' closest distance then was below reach + skin (every point of a segment moved less
+// than skin/2, so the distance changed by less than skin) and it is not two segments of one cell
+// fewer than `same_cell_gap` apart along it (the pairs a term never solves).
 #include <vector>
 
 #include "myxo/neighbour_grid.hpp"
@@ -27,8 +31,10 @@ class NeighbourList {
   // Makes grid() (and, with pairs, the partner lists) a broad phase valid at r for `reach`:
   // rebuilt at r with reach + skin if the shape of r, reach or box changed or a particle is more
   // than skin/2 from its position at the last build (minimum image in a periodic box), else
-  // kept. Returns whether it rebuilt.
-  bool update(const Population& pop, const Positions& r, double reach, double box, bool pairs);
+  // kept. Returns whether it rebuilt. same_cell_gap (pairs only): segments i, j of one cell with
+  // |i - j| < same_cell_gap are left out of the pairs (1: none but a segment with itself).
+  bool update(const Population& pop, const Positions& r, double reach, double box, bool pairs,
+              int same_cell_gap = 1);
 
   const NeighbourGrid& grid() const { return grid_; }
   // Partners of segment s, each pair {s, q} listed under exactly one of its two segments (as
@@ -43,13 +49,14 @@ class NeighbourList {
  private:
   bool moved_too_far(const Positions& r, double box) const;
   template <int D>
-  void build_pairs(const Population& pop);
+  void build_pairs(const Population& pop, const Positions& r);
 
   double skin_;
   NeighbourGrid grid_;
   Positions ref_;  // positions at the last build
   double reach_ = -1, box_ = 0;
   bool has_pairs_ = false;
+  int gap_ = 1;  // same_cell_gap of the pairs
   std::vector<int> start_;
   std::vector<Partner> partners_;
   long builds_ = 0;

@@ -33,6 +33,7 @@ class SegmentContact final : public ForceTerm {
   bool needs_grid() const override { return true; }
   double reach() const override { return W_; }
   bool uses_pairs() const override { return true; }  // the Verlet list's pairs (D73)
+  int pair_gap() const override { return gap_; }
   // Strain energy per segment of cells [first, last) (thesis 5.2): each contact's
   // (1/2) k^c (W - d)^2 split half to each of its two segments. out has cells*(N-1) entries.
   bool segment_energy(const ForceContext& ctx, int first, int last, std::vector<double>& out) const override;
