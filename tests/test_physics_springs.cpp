@@ -2,6 +2,7 @@
 // bending limiter, and momentum conservation of all internal forces (springs + contacts).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,6 +10,7 @@
 #include "myxo/model.hpp"
 #include "myxo/neighbour_grid.hpp"
 #include "myxo/rng.hpp"
+#include "myxo/segment.hpp"
 
 using namespace myxo;
 
@@ -122,6 +124,27 @@ TEST_CASE("LinearSpring of zero length (coincident particles) pushes them apart 
   const Positions H = term_forces(spring, near, near.r);
   CHECK(H(2, 0) > 0);
   CHECK(H(2, 0) == doctest::Approx(k * l0).epsilon(1e-6));
+}
+
+TEST_CASE("bend_atan2: within 2 ulp of std::atan2 on its series' domain and across its edge, std::atan2 beyond") {
+  Rng rng(3);
+  const double ulp = std::numeric_limits<double>::epsilon();
+  double worst = 0;  // in units of the exact value's ulp
+  for (int k = 0; k < 200000; ++k) {
+    // Bends from 1e-9 rad to 0.25 (the series' edge is |y/x| = 0.2), both signs, any scale.
+    const double a = std::copysign(std::pow(10.0, rng.uniform(-9, std::log10(0.25))), rng.uniform(-1, 1));
+    const double len = std::pow(10.0, rng.uniform(-14, -10));
+    const double x = len * std::cos(a), y = len * std::sin(a);
+    const double ref = std::atan2(y, x), got = bend_atan2(y, x);
+    worst = std::max(worst, std::abs(got - ref) / (std::abs(ref) * ulp));
+  }
+  CHECK(worst <= 2.0);
+  CHECK(worst > 0);  // the series is not std::atan2 itself (else this test says nothing)
+  CHECK(bend_atan2(0.0, 1e-12) == 0.0);
+  CHECK(bend_atan2(-0.0, 1e-12) == 0.0);
+  CHECK(bend_atan2(1e-12, 1e-12) == std::atan2(1e-12, 1e-12));  // 45 degrees: std::atan2
+  CHECK(bend_atan2(1e-12, -1e-12) == std::atan2(1e-12, -1e-12));
+  CHECK(std::isnan(bend_atan2(std::nan(""), 1.0)));
 }
 
 TEST_CASE("AngularSpring: zero net force and torque, |F_i| = k^a alpha / l_i, F = -grad (1/2) k^a alpha^2") {

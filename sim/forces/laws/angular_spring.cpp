@@ -41,7 +41,7 @@ void add_bends(const ForceContext& ctx, int first, int last, double k, double l_
         const Eigen::Vector3d m = l1.cross(l2);
         const double lm = m.norm();
         if (!(lm > 0)) continue;  // straight (or folded back): no bending plane, no force
-        const double tau = k * std::atan2(lm, l1.dot(l2)) / lm;
+        const double tau = k * bend_atan2(lm, l1.dot(l2)) / lm;
         fi = (-tau / std::max(n1, l_min2)) * m.cross(l1);
         fk = (-tau / std::max(n2, l_min2)) * m.cross(l2);
       }

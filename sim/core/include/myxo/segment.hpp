@@ -8,15 +8,38 @@
 
 namespace myxo {
 
+// atan2(y, x) for the bends of a chain, its hot path (docs/NUMERICS.md "Bend angles"). For
+// x > 0 and |y| <= x / 5 (bends below 11.3 degrees: every joint of the scenes measured) the
+// Taylor series of atan(z), z = y / x, to z^21: its truncation is below 2e-17 of z, and it is
+// summed as z - z u p(u) so that its rounding is essentially that of z (within 2 ulp of
+// std::atan2, tested). Elsewhere, std::atan2. A quarter of glibc's instructions.
+inline double bend_atan2(double y, double x) {
+  if (x > 0 && std::abs(y) <= 0.2 * x) {
+    const double z = y / x, u = z * z;
+    double p = -1.0 / 21;  // p(u) = 1/3 - u/5 + u^2/7 - ... - u^9/21
+    p = p * u + 1.0 / 19;
+    p = p * u - 1.0 / 17;
+    p = p * u + 1.0 / 15;
+    p = p * u - 1.0 / 13;
+    p = p * u + 1.0 / 11;
+    p = p * u - 1.0 / 9;
+    p = p * u + 1.0 / 7;
+    p = p * u - 1.0 / 5;
+    p = p * u + 1.0 / 3;
+    return z - z * u * p;
+  }
+  return std::atan2(y, x);
+}
+
 // Signed angle from l1 to l2 in (-pi, pi]: atan2 of cross and dot, accurate also near 0 and pi.
 // The bend alpha_i of an angular spring (thesis 2.2, docs/MODEL.md D3).
 inline double signed_angle(const Eigen::Vector2d& l1, const Eigen::Vector2d& l2) {
-  return std::atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2));
+  return bend_atan2(l1.x() * l2.y() - l1.y() * l2.x(), l1.dot(l2));
 }
 
 // The unsigned angle between l1 and l2 in [0, pi] (3D: the bend alpha_i of thesis 6.2, D27).
 inline double unsigned_angle(const Eigen::Vector3d& l1, const Eigen::Vector3d& l2) {
-  return std::atan2(l1.cross(l2).norm(), l1.dot(l2));
+  return bend_atan2(l1.cross(l2).norm(), l1.dot(l2));
 }
 
 template <int D>
