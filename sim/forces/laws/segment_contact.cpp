@@ -204,11 +204,14 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   L.rows = ctx.r.rows();
 }
 
+// Per segment x of cells [first, last), its contacts in ascending order of the other segment's
+// id (D40; the ids are distinct, so the order is total). Most segments have none or one; the few
+// others are sorted by insertion (std::sort's call cost dominated these short lists).
 template <class Fn>
 void SegmentContact::for_each_sorted(const ContactList& L, int N, int first, int last, Fn&& fn) const {
   const int spc = N - 1;
   struct Item {
-    long key;
+    int key;
     const Contact* ct;
   };
   std::vector<Item> items;
@@ -216,16 +219,25 @@ void SegmentContact::for_each_sorted(const ContactList& L, int N, int first, int
     const std::vector<Contact>& own = L.block[static_cast<size_t>(c / kBlock)];
     for (int i = 0; i < spc; ++i) {
       const int x = c * spc + i, px = c * N + i;
+      const int r0 = L.rev_start[static_cast<size_t>(x)], r1 = L.rev_start[static_cast<size_t>(x) + 1];
+      const int o0 = L.own_begin[static_cast<size_t>(x)], o1 = L.own_end[static_cast<size_t>(x)];
+      const int n = (r1 - r0) + (o1 - o0);
+      if (n == 0) continue;
+      if (n == 1) {
+        const Contact* ct = r1 > r0 ? L.rev[static_cast<size_t>(r0)] : &own[static_cast<size_t>(o0)];
+        fn(x, px, *ct, ct->s == x);
+        continue;
+      }
       items.clear();
-      for (int k = L.rev_start[static_cast<size_t>(x)]; k < L.rev_start[static_cast<size_t>(x) + 1]; ++k) {
-        const Contact* ct = L.rev[static_cast<size_t>(k)];
-        items.push_back({ct->s == x ? ct->q : ct->s, ct});
-      }
-      for (int k = L.own_begin[static_cast<size_t>(x)]; k < L.own_end[static_cast<size_t>(x)]; ++k) {
-        const Contact* ct = &own[static_cast<size_t>(k)];
-        items.push_back({ct->s == x ? ct->q : ct->s, ct});
-      }
-      std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key < b.key; });
+      const auto push = [&](const Contact* ct) {
+        Item it{ct->s == x ? ct->q : ct->s, ct};
+        size_t k = items.size();
+        items.push_back(it);
+        for (; k > 0 && items[k - 1].key > it.key; --k) items[k] = items[k - 1];
+        items[k] = it;
+      };
+      for (int k = r0; k < r1; ++k) push(L.rev[static_cast<size_t>(k)]);
+      for (int k = o0; k < o1; ++k) push(&own[static_cast<size_t>(k)]);
       for (const Item& it : items) fn(x, px, *it.ct, it.ct->s == x);
     }
   }
