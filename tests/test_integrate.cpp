@@ -112,6 +112,36 @@ TEST_CASE("BlockLU solves (d I - J_c) x = b per block as Eigen's PartialPivLU do
     }
     CHECK(worst <= 1e-9);
   }
+  // Blocks within a cell's band (half-bandwidth 5 at N = 10 in 2D, 8 in 3D: the banded path),
+  // some with one entry just outside it (the dense path), all needing row swaps.
+  for (const auto& [nb, band] : {std::pair{20, 5}, std::pair{30, 8}}) {
+    CAPTURE(nb);
+    const int blocks = 70;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nb, nb * blocks);
+    for (int c = 0; c < blocks; ++c)
+      for (int j = 0; j < nb; ++j)
+        for (int i = std::max(0, j - band); i <= std::min(nb - 1, j + band); ++i)
+          J(i, c * nb + j) = rng.uniform(-1, 1);
+    const double d = 0.5;
+    for (int c = 0; c < blocks; ++c) J(0, c * nb) = d;  // M(0, 0) = 0: row swaps from the start
+    for (int c = 0; c < blocks; c += 7) J(nb - 1, c * nb + nb - 2 - band) = 0.3;  // outside: dense
+    Eigen::VectorXd b(nb * blocks);
+    for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = rng.uniform(-1, 1);
+    BlockLU lu;
+    lu.factorize(J.data(), nb, blocks, d);
+    Eigen::VectorXd x = b;
+    lu.solve_in_place(x.data());
+    double worst = 0;
+    for (int c = 0; c < blocks; ++c) {
+      Eigen::MatrixXd M = -J.middleCols(static_cast<Eigen::Index>(c) * nb, nb);
+      M.diagonal().array() += d;
+      const Eigen::VectorXd xc = x.segment(static_cast<Eigen::Index>(c) * nb, nb);
+      const Eigen::VectorXd ref = M.partialPivLu().solve(b.segment(static_cast<Eigen::Index>(c) * nb, nb));
+      worst = std::max(worst, (xc - ref).norm() / ref.norm());
+      CHECK((M * xc - b.segment(static_cast<Eigen::Index>(c) * nb, nb)).norm() <= 1e-10 * (M.norm() * xc.norm()));
+    }
+    CHECK(worst <= 1e-9);
+  }
   // A singular block gives non-finite values (which the integrator rejects), not a crash.
   Eigen::MatrixXd J = Eigen::MatrixXd::Identity(4, 4);
   BlockLU lu;

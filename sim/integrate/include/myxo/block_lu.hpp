@@ -7,6 +7,9 @@
 // (trajectories were bit-identical before and after the change: docs/NUMERICS.md "Kernel cost"). Eigen's dynamic-size PartialPivLU spent ~30% of a Movie 2.6 run in its blocked
 // kernels and triangular solves for 20 x 20 blocks (docs/NUMERICS.md "Kernel cost"). A zero pivot
 // gives non-finite factors, as Eigen's does: the integrator rejects such a step.
+// Blocks of 20 and 30 (N = 10 cells in 2D and 3D) that are zero beyond 5 and 8 off the diagonal,
+// which a cell's own Jacobian is, are factored within their band with the same pivots
+// (docs/NUMERICS.md "BlockLU within the band"); others by the dense path.
 #include <vector>
 
 namespace myxo {
@@ -25,6 +28,8 @@ class BlockLU {
   std::vector<double> lu_;  // per block: L (unit, below the diagonal) and U, column-major, with
                             // 1 / U(j, j) in place of U's diagonal
   std::vector<int> piv_;    // per block: the row swapped with row k at step k
+  std::vector<unsigned char> banded_;  // per block: factored by the banded variant (L's rows not
+                                       // swapped after their step; U within twice the band)
 };
 
 }  // namespace myxo
