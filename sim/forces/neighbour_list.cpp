@@ -1,5 +1,6 @@
 #include "myxo/neighbour_list.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -12,17 +13,36 @@ namespace {
 // Whether some particle of r (n rows of D coordinates, row-major) is more than sqrt(lim2) from its
 // row of ref. The displacement is taken per coordinate as in the general loop this replaces
 // (minimum image in x, y when periodic: whole cells are shifted by the box, wrap_cells_into_box).
+// First without the minimum image, over blocks of rows with no branch in the loop (vectorised);
+// only a block in which some row seems to have moved too far (or is not finite) is checked again
+// with it, row by row, so the answer is exactly the row-by-row one.
 template <int D>
 bool any_beyond(const double* __restrict r, const double* __restrict ref, Eigen::Index n, double lim2, double box) {
   const double half = 0.5 * box;
-  for (Eigen::Index p = 0; p < n; ++p) {
+  const auto beyond = [&](Eigen::Index p) {
     double d2 = 0;
     for (int k = 0; k < D; ++k) {
       double d = r[p * D + k] - ref[p * D + k];
       if (box > 0 && k < 2 && std::abs(d) > half) d -= box * std::nearbyint(d / box);
       d2 += d * d;
     }
-    if (!(d2 <= lim2)) return true;  // also a non-finite position
+    return !(d2 <= lim2);  // also a non-finite position
+  };
+  constexpr Eigen::Index kRows = 64;
+  for (Eigen::Index p0 = 0; p0 < n; p0 += kRows) {
+    const Eigen::Index p1 = std::min(n, p0 + kRows);
+    bool suspect = false;
+    for (Eigen::Index p = p0; p < p1; ++p) {
+      double d2 = 0;
+      for (int k = 0; k < D; ++k) {
+        const double d = r[p * D + k] - ref[p * D + k];
+        d2 += d * d;
+      }
+      suspect |= !(d2 <= lim2);
+    }
+    if (suspect)
+      for (Eigen::Index p = p0; p < p1; ++p)
+        if (beyond(p)) return true;
   }
   return false;
 }
