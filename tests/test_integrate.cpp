@@ -84,6 +84,27 @@ ModelParams single_cell(double k_a, const char* integrator, double atol) {
   return m;
 }
 
+// BlockLU on the blocks of J (nb x nb each, side by side) with shift d, for a random right-hand
+// side: every block's solution is Eigen's PartialPivLU's and has a small residual.
+void check_block_lu(const Eigen::MatrixXd& J, int nb, int blocks, double d, Rng& rng) {
+  Eigen::VectorXd b(nb * blocks);
+  for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = rng.uniform(-1, 1);
+  BlockLU lu;
+  lu.factorize(J.data(), nb, blocks, d);
+  Eigen::VectorXd x = b;
+  lu.solve_in_place(x.data());
+  double worst = 0;
+  for (int c = 0; c < blocks; ++c) {
+    Eigen::MatrixXd M = -J.middleCols(static_cast<Eigen::Index>(c) * nb, nb);
+    M.diagonal().array() += d;
+    const Eigen::VectorXd xc = x.segment(static_cast<Eigen::Index>(c) * nb, nb);
+    const Eigen::VectorXd ref = M.partialPivLu().solve(b.segment(static_cast<Eigen::Index>(c) * nb, nb));
+    worst = std::max(worst, (xc - ref).norm() / ref.norm());
+    CHECK((M * xc - b.segment(static_cast<Eigen::Index>(c) * nb, nb)).norm() <= 1e-10 * (M.norm() * xc.norm()));
+  }
+  CHECK(worst <= 1e-9);
+}
+
 }  // namespace
 
 TEST_CASE("BlockLU solves (d I - J_c) x = b per block as Eigen's PartialPivLU does, at fixed and other sizes") {
@@ -95,22 +116,7 @@ TEST_CASE("BlockLU solves (d I - J_c) x = b per block as Eigen's PartialPivLU do
     for (Eigen::Index k = 0; k < J.size(); ++k) J.data()[k] = rng.uniform(-1, 1);
     const double d = 0.5;  // not diagonally dominant: pivoting matters
     J(0, 0) = d;           // M(0, 0) = 0 in block 0: solvable only with a row swap
-    Eigen::VectorXd b(nb * blocks);
-    for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = rng.uniform(-1, 1);
-    BlockLU lu;
-    lu.factorize(J.data(), nb, blocks, d);
-    Eigen::VectorXd x = b;
-    lu.solve_in_place(x.data());
-    double worst = 0;
-    for (int c = 0; c < blocks; ++c) {
-      Eigen::MatrixXd M = -J.middleCols(static_cast<Eigen::Index>(c) * nb, nb);
-      M.diagonal().array() += d;
-      const Eigen::VectorXd xc = x.segment(static_cast<Eigen::Index>(c) * nb, nb);
-      const Eigen::VectorXd ref = M.partialPivLu().solve(b.segment(static_cast<Eigen::Index>(c) * nb, nb));
-      worst = std::max(worst, (xc - ref).norm() / ref.norm());
-      CHECK((M * xc - b.segment(static_cast<Eigen::Index>(c) * nb, nb)).norm() <= 1e-10 * (M.norm() * xc.norm()));
-    }
-    CHECK(worst <= 1e-9);
+    check_block_lu(J, nb, blocks, d, rng);
   }
   // Blocks within a cell's band (half-bandwidth 5 at N = 10 in 2D, 8 in 3D: the banded path),
   // some with one entry just outside it (the dense path), all needing row swaps.
@@ -125,22 +131,7 @@ TEST_CASE("BlockLU solves (d I - J_c) x = b per block as Eigen's PartialPivLU do
     const double d = 0.5;
     for (int c = 0; c < blocks; ++c) J(0, c * nb) = d;  // M(0, 0) = 0: row swaps from the start
     for (int c = 0; c < blocks; c += 7) J(nb - 1, c * nb + nb - 2 - band) = 0.3;  // outside: dense
-    Eigen::VectorXd b(nb * blocks);
-    for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = rng.uniform(-1, 1);
-    BlockLU lu;
-    lu.factorize(J.data(), nb, blocks, d);
-    Eigen::VectorXd x = b;
-    lu.solve_in_place(x.data());
-    double worst = 0;
-    for (int c = 0; c < blocks; ++c) {
-      Eigen::MatrixXd M = -J.middleCols(static_cast<Eigen::Index>(c) * nb, nb);
-      M.diagonal().array() += d;
-      const Eigen::VectorXd xc = x.segment(static_cast<Eigen::Index>(c) * nb, nb);
-      const Eigen::VectorXd ref = M.partialPivLu().solve(b.segment(static_cast<Eigen::Index>(c) * nb, nb));
-      worst = std::max(worst, (xc - ref).norm() / ref.norm());
-      CHECK((M * xc - b.segment(static_cast<Eigen::Index>(c) * nb, nb)).norm() <= 1e-10 * (M.norm() * xc.norm()));
-    }
-    CHECK(worst <= 1e-9);
+    check_block_lu(J, nb, blocks, d, rng);
   }
   // A singular block gives non-finite values (which the integrator rejects), not a crash.
   Eigen::MatrixXd J = Eigen::MatrixXd::Identity(4, 4);
