@@ -101,7 +101,9 @@ void substitute_banded(const double* __restrict A, const int* __restrict piv, do
   for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns, within U's band
     x[j] *= A[j + j * n];
     const double xj = x[j];
-    for (int i = std::max(0, j - kKL - kKU); i < j; ++i) x[i] -= A[i + j * n] * xj;
+    // Rows max(0, j - kKL - kKU) ... j - 1 in ascending order, counted as j - i (so that GCC's
+    // -Warray-bounds at -O2 with the sanitizers sees no negative index).
+    for (int m = std::min(j, kKL + kKU); m >= 1; --m) x[j - m] -= A[j - m + j * n] * xj;
   }
 }
 
