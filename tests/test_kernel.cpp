@@ -165,7 +165,7 @@ TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the sa
   }
 }
 
-TEST_CASE("Verlet list pairs: exactly the pairs within reach + skin at the build, less near neighbours along a cell") {
+TEST_CASE("Verlet list pairs: every pair within reach + skin at the build, none whose boxes are farther, no near neighbours along a cell") {
   for (double box : {std::sqrt(150 / 5e10), 0.0}) {
     for (int gap : {1, 2, 3}) {
       CAPTURE(box);
@@ -183,9 +183,10 @@ TEST_CASE("Verlet list pairs: exactly the pairs within reach + skin at the build
           CHECK(listed[static_cast<size_t>(std::min(s, p->q))][static_cast<size_t>(std::max(s, p->q))] == 0);
           listed[static_cast<size_t>(std::min(s, p->q))][static_cast<size_t>(std::max(s, p->q))] = 1;
         }
-      // Against all pairs, written apart: listed exactly when closer than W + skin (pairs within
-      // 1e-6 of the limit, where rounding may decide, are not asserted) and not near along a cell.
-      long expected = 0, near_cell = 0;
+      // Against all pairs, written apart: listed when closer than W + skin, never when their
+      // bounding boxes are farther apart than that along an axis (pairs within 1e-6 of the limit,
+      // where rounding may decide, are not asserted), never when near along a cell.
+      long expected = 0, near_cell = 0, extra = 0;
       for (int x = 0; x < nseg; ++x)
         for (int y = x + 1; y < nseg; ++y) {
           const bool same = x / spc == y / spc;
@@ -195,14 +196,25 @@ TEST_CASE("Verlet list pairs: exactly the pairs within reach + skin at the build
           const ClosestPoints cp = closest_points(a1, b1, Eigen::Vector2d(pop.r.row(py)) + shift,
                                                   Eigen::Vector2d(pop.r.row(py + 1)) + shift);
           const double d = std::sqrt(cp.dist2);
-          if (std::abs(d - lim) < 1e-6 * lim) continue;
-          const bool want = d < lim && !(same && std::abs(x % spc - y % spc) < gap);
-          if (want) ++expected;
-          if (same && std::abs(x % spc - y % spc) < gap) near_cell += d < lim;
-          CHECK(static_cast<bool>(listed[static_cast<size_t>(x)][static_cast<size_t>(y)]) == want);
+          const Eigen::Vector2d a2 = Eigen::Vector2d(pop.r.row(py)) + shift, b2 = Eigen::Vector2d(pop.r.row(py + 1)) + shift;
+          double box_gap = 0;  // the largest gap between the two boxes along an axis
+          for (int k = 0; k < 2; ++k)
+            box_gap = std::max({box_gap, std::min(a2[k], b2[k]) - std::max(a1[k], b1[k]),
+                                std::min(a1[k], b1[k]) - std::max(a2[k], b2[k])});
+          if (std::abs(d - lim) < 1e-6 * lim || std::abs(box_gap - lim) < 1e-6 * lim) continue;
+          const bool near_along = same && std::abs(x % spc - y % spc) < gap;
+          const bool is_listed = listed[static_cast<size_t>(x)][static_cast<size_t>(y)] != 0;
+          if (d < lim && !near_along) {
+            ++expected;
+            CHECK(is_listed);
+          }
+          if (near_along || box_gap > lim) CHECK_FALSE(is_listed);
+          if (is_listed && d >= lim) ++extra;
+          if (near_along) near_cell += d < lim;
         }
       CHECK(expected > 40);                   // the crowd has close pairs between cells too
       CHECK((gap == 1) == (near_cell == 0));  // and the gap does leave some out
+      CHECK(extra > 0);                       // boxes, not distances: some listed pairs are farther
     }
   }
 }

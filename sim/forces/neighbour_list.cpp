@@ -57,14 +57,16 @@ bool NeighbourList::moved_too_far(const Positions& r, double box) const {
   return true;
 }
 
-// The grid's candidates of each segment, kept if within reach + skin (closest points of the
-// segments, minimum image, with the grid's relative margin) and not near along one cell. A
-// non-finite distance is kept, as the narrow phase would see it.
+// The grid's candidates of each segment, kept if their bounding boxes (minimum image) are within
+// reach + skin of each other along every axis, with the grid's relative margin, and they are not
+// near along one cell. Boxes, not closest points: the test has no division, and in the first
+// seconds of a random start the list is rebuilt often (NUMERICS "The Verlet list's pairs").
+// A non-finite coordinate fails no comparison, so such a pair is kept, as the narrow phase sees it.
 template <int D>
 void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
   using V = VecD<D>;
   const int spc = pop.N - 1, nseg = pop.cells() * spc;
-  const double lim = (reach_ + skin_) * NeighbourGrid::kMargin, lim2 = lim * lim;
+  const double lim = (reach_ + skin_) * NeighbourGrid::kMargin;
   start_.assign(static_cast<size_t>(nseg) + 1, 0);
   partners_.clear();
   for (int s = 0; s < nseg; ++s) {
@@ -76,8 +78,12 @@ void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
       if (cq == cs && std::abs(is - iq) < gap_) return;
       const int pq = pop.segment_row(q);
       const V shift = periodic_shift<D>(a1, at<D>(r, pq), box_);
-      const ClosestPointsD<D> cp = closest_points<D>(a1, b1, at<D>(r, pq) + shift, at<D>(r, pq + 1) + shift);
-      if (cp.dist2 >= lim2) return;
+      const V a2 = at<D>(r, pq) + shift, b2 = at<D>(r, pq + 1) + shift;
+      // The two bounding boxes farther apart than reach + skin along some axis: no point of one
+      // comes within reach of the other while every point moves less than skin/2.
+      for (int k = 0; k < D; ++k)
+        if (std::max(a1[k], b1[k]) + lim < std::min(a2[k], b2[k]) || std::max(a2[k], b2[k]) + lim < std::min(a1[k], b1[k]))
+          return;
       partners_.push_back({q, pq});
     });
     start_[static_cast<size_t>(s) + 1] = static_cast<int>(partners_.size());

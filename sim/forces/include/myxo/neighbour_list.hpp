@@ -6,9 +6,10 @@
 // hold every pair the fresh grid would: a superset, never a miss. The narrow phase then solves
 // exactly the same contacts, so forces and trajectories do not depend on when the list was built.
 // The pairs are filtered at the build (NUMERICS "Kernel cost"): a pair is kept only if its two
-// segments' closest distance then was below reach + skin (every point of a segment moved less
-// than skin/2, so the distance changed by less than skin) and it is not two segments of one cell
-// fewer than `same_cell_gap` apart along it (the pairs a term never solves).
+// segments' bounding boxes then were within reach + skin of each other along every axis (every
+// point of a segment moved less than skin/2, so a gap between them shrank by less than skin) and
+// it is not two segments of one cell fewer than `same_cell_gap` apart along it (the pairs a term
+// never solves).
 #include <vector>
 
 #include "myxo/neighbour_grid.hpp"
