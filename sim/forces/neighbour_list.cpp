@@ -81,9 +81,7 @@ void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
       const V a2 = at<D>(r, pq) + shift, b2 = at<D>(r, pq + 1) + shift;
       // The two bounding boxes farther apart than reach + skin along some axis: no point of one
       // comes within reach of the other while every point moves less than skin/2.
-      for (int k = 0; k < D; ++k)
-        if (std::max(a1[k], b1[k]) + lim < std::min(a2[k], b2[k]) || std::max(a2[k], b2[k]) + lim < std::min(a1[k], b1[k]))
-          return;
+      if (boxes_farther_than<D>(a1, b1, a2, b2, lim)) return;
       partners_.push_back({q, pq});
     });
     start_[static_cast<size_t>(s) + 1] = static_cast<int>(partners_.size());

@@ -134,10 +134,7 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
           const V a2 = at<D>(ctx.r, pq) + shift, b2 = at<D>(ctx.r, pq + 1) + shift;
           // Bounding boxes grown by W (with the grid's margin): a pair closer than W always
           // overlaps, so this only skips the candidates a Verlet list's skin adds.
-          for (int k = 0; k < D; ++k)
-            if (std::max(a1[k], b1[k]) + reach < std::min(a2[k], b2[k]) ||
-                std::max(a2[k], b2[k]) + reach < std::min(a1[k], b1[k]))
-              return;
+          if (boxes_farther_than<D>(a1, b1, a2, b2, reach)) return;
           const ClosestPointsD<D> cp = closest_points<D>(a1, b1, a2, b2);
           if (cp.dist2 >= W2) return;
           if (chapter3_ && !chapter3_keeps<D>(ctx, ps, i1, pq, j, shift, cp.s, cp.t)) return;

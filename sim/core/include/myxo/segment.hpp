@@ -146,6 +146,18 @@ inline ContactPointsD<D> interval_contact(const Eigen::Matrix<double, D, 1>& p1,
   return out;
 }
 
+// Whether the bounding boxes of segments [a1, b1] and [a2, b2] are more than `gap` apart along
+// some axis: then no point of one is within gap of the other (the cheap pre-test, no division).
+template <int D>
+inline bool boxes_farther_than(const Eigen::Matrix<double, D, 1>& a1, const Eigen::Matrix<double, D, 1>& b1,
+                               const Eigen::Matrix<double, D, 1>& a2, const Eigen::Matrix<double, D, 1>& b2,
+                               double gap) {
+  for (int k = 0; k < D; ++k)
+    if (std::max(a1[k], b1[k]) + gap < std::min(a2[k], b2[k]) || std::max(a2[k], b2[k]) + gap < std::min(a1[k], b1[k]))
+      return true;
+  return false;
+}
+
 // Minimum-image shift to add to a point near b so that it is nearest to a,
 // in a periodic square box of side `box` (box <= 0: open plane, no shift). x and y only: in 3D
 // the z component is 0 (the substrate is periodic, the height above it is not).
