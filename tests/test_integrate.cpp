@@ -2,7 +2,9 @@
 // stiff ODE and on the myxo model; Dormand-Prince stiffness detection.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -12,6 +14,9 @@
 #include <Eigen/LU>
 
 #include "myxo/block_lu.hpp"
+#include "myxo/body_axes.hpp"
+#include "myxo/force_law.hpp"
+#include "myxo/laws/substratum.hpp"
 #include "myxo/dopri5.hpp"
 #include "myxo/init.hpp"
 #include "myxo/rng.hpp"
@@ -103,6 +108,15 @@ void check_block_lu(const Eigen::MatrixXd& J, int nb, int blocks, double d, Rng&
     CHECK((M * xc - b.segment(static_cast<Eigen::Index>(c) * nb, nb)).norm() <= 1e-10 * (M.norm() * xc.norm()));
   }
   CHECK(worst <= 1e-9);
+  // Another shift on the same J, its blocks' bands taken from the call before: the factors of a
+  // fresh factorization bit for bit.
+  lu.factorize(J.data(), nb, blocks, 1.7 * d, /*same_J=*/true);
+  BlockLU fresh;
+  fresh.factorize(J.data(), nb, blocks, 1.7 * d);
+  Eigen::VectorXd x1 = b, x2 = b;
+  lu.solve_in_place(x1.data());
+  fresh.solve_in_place(x2.data());
+  CHECK(std::memcmp(x1.data(), x2.data(), sizeof(double) * static_cast<size_t>(b.size())) == 0);
 }
 
 }  // namespace
@@ -508,4 +522,136 @@ TEST_CASE("rosenbrock: the within-cell Jacobian needs fewer evaluations than the
     CHECK(err <= 5 * m.solver.atol);  // 1.08 (cells) and 0.90 (full) atol when written
   }
   CHECK(2 * evals[0] < evals[1]);
+}
+
+// ---- grouped differences (docs/NUMERICS.md "Grouped differences") ----
+
+namespace {
+// One cell of N = 10, bent and stretched unevenly, with one sharp bend (2.3 rad at particle 5:
+// r_4 and r_6 closer than W, so the limiter acts), in D dimensions (3D: z below W/2, so that
+// the substratum pushes every particle).
+Population bent_cell(int D, Rng& rng) {
+  Population pop;
+  pop.resize(1, 10, D);
+  double angle = 0.3;
+  for (int i = 1; i < pop.N; ++i) {
+    angle += rng.uniform(-0.25, 0.25) + (i == 6 ? 2.3 : 0.0);
+    const double l = 0.5e-6 * rng.uniform(0.9, 1.1);
+    pop.r(i, 0) = pop.r(i - 1, 0) + l * std::cos(angle);
+    pop.r(i, 1) = pop.r(i - 1, 1) + l * std::sin(angle);
+  }
+  if (D == 3)
+    for (int i = 0; i < pop.N; ++i) pop.r(i, 2) = rng.uniform(0.1e-6, 0.2e-6);
+  pop.restricted.assign(static_cast<size_t>(pop.N), 0);
+  return pop;
+}
+
+// The largest |i - j| over the particles i whose force differs from F0's (bits), -1 if none.
+int farthest_change(const Positions& F0, const Positions& F, int j) {
+  int far = -1;
+  for (int i = 0; i < F0.rows(); ++i)
+    for (int k = 0; k < F0.cols(); ++k)
+      if (std::memcmp(&F0(i, k), &F(i, k), sizeof(double)) != 0) far = std::max(far, std::abs(i - j));
+  return far;
+}
+}  // namespace
+
+TEST_CASE("every law within cells reads exactly as far along its cell as its chain_reach(): moving particle j "
+          "changes no force more than R particles away, and some force R away") {
+  Rng rng(21);
+  int checked = 0;
+  for (const int D : {2, 3}) {
+    for (const EngineKind engine : {EngineKind::Distributed, EngineKind::Rear}) {
+      ModelParams m;  // Table 2.1 with the limiter on
+      m.cell.engine = engine;
+      if (D == 3) m.law_values[dim_key::dim] = 3;
+      const Population pop = bent_cell(D, rng);
+      for (const ForceLaw* law : force_laws()) {
+        if (!law->needed(m)) continue;
+        const std::unique_ptr<ForceTerm> term = law->make(m);
+        if (!term || term->needs_grid() || term->chain_reach() < 0) continue;
+        const std::string name = law->name();
+        CAPTURE(name);
+        CAPTURE(D);
+        const int R = term->chain_reach();
+        const auto forces = [&](const Positions& r) {
+          BodyAxes axes;
+          compute_body_axes(pop, r, 0, 1, axes, m.rules);
+          const ForceContext ctx{pop, r, axes, nullptr, nullptr, nullptr};
+          Positions F = Positions::Zero(r.rows(), r.cols());
+          term->add(ctx, 0, 1, F);
+          return F;
+        };
+        const Positions F0 = forces(pop.r);
+        int farthest = -1;
+        for (int j = 0; j < pop.N; ++j) {
+          Positions r = pop.r;
+          for (int k = 0; k < D; ++k) r(j, k) += 1e-8 * (k + 1);  // 10-30 nm
+          const int far = farthest_change(F0, forces(r), j);
+          CHECK(far <= R);
+          farthest = std::max(farthest, far);
+        }
+        CHECK(farthest == R);  // the stated reach is the law's, not a loose bound
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked >= 10);  // springs, bends, limiter and an engine in 2D and 3D, the substratum in 3D
+}
+
+namespace {
+// The myxo model with its within-cell split, as the run driver gives it to rosenbrock, with a
+// block_reach() to state (-1: differences one column at a time) and a count of block_rhs calls.
+struct CellSplitSystem final : OdeSystem {
+  Model model;
+  Population pop;
+  int reach;
+  long block_calls = 0;
+  CellSplitSystem(const ModelParams& m, Population p, int reach_) : model(m), pop(std::move(p)), reach(reach_) {}
+  void rhs(double, const Positions& y, Positions& f) override { model.velocity(pop, y, f); }
+  int block_rows() const override { return pop.N; }
+  bool block_rhs(const Positions& y, Positions& f) override {
+    ++block_calls;
+    return model.cell_velocity(pop, y, f);
+  }
+  int block_reach() const override { return reach; }
+  bool add_block_coupling(const Positions& y, Eigen::MatrixXd& J) override { return model.add_cell_stiffness(pop, y, J); }
+  void block_residual(const Positions& U, Positions& out) override { model.contact_residual(pop, U, out); }
+  bool degenerate(const Positions& y) const override { return model.degenerate_geometry(pop, y); }
+};
+}  // namespace
+
+TEST_CASE("rosenbrock's grouped differences: the trajectory of one column at a time bit for bit, with 21 instead "
+          "of 41 within-cell evaluations per Jacobian; a reach stated too short changes it") {
+  ModelParams m;  // Table 2.1: springs, bends, distributed engine, contacts, limiter
+  m.domain.periodic = true;
+  m.domain.side = 20e-6;
+  Rng rng(8);
+  const Population start = init::random(m.cell, 20, m.domain.side, false, rng);
+  REQUIRE(Model(m).cell_reach() == 2);  // the bends and the limiter
+  const auto run = [&](int reach, long& calls, long& jacobians) {
+    CellSplitSystem sys(m, start, reach);
+    Rosenbrock ros(2.5e-9, 0.999 * m.max_step(), m.solver.initial_step, m.solver.min_step, Rosenbrock::kJacobianMaxAge,
+                   /*block_jacobian=*/true, /*block_coupling=*/true);
+    Positions y = start.r;
+    double t = 0;
+    while (t < 20.0) ros.step(sys, t, y, 20.0 - t);
+    calls = sys.block_calls;
+    jacobians = ros.jacobian_evaluations();
+    return y;
+  };
+  long calls_one = 0, jac_one = 0, calls_grouped = 0, jac_grouped = 0, calls_short = 0, jac_short = 0;
+  const Positions one = run(-1, calls_one, jac_one);
+  const Positions grouped = run(2, calls_grouped, jac_grouped);
+  const Positions too_short = run(1, calls_short, jac_short);
+  REQUIRE(jac_one >= 2);
+  CHECK(jac_grouped == jac_one);
+  CHECK(calls_one == 41 * jac_one);  // f(y), then +- each of the 20 coordinates
+  CHECK(calls_grouped == 21 * jac_grouped);  // +- each coordinate of 5 groups of 2 particles
+  CHECK(calls_short == 13 * jac_short);
+  CHECK(std::memcmp(one.data(), grouped.data(), sizeof(double) * static_cast<size_t>(one.size())) == 0);
+  // Stated reach 1 (the bends read 2): entries are lost, and the trajectory is not the same.
+  CHECK((too_short - one).cwiseAbs().maxCoeff() > 0);
+  MESSAGE("20 cells, 20 s: " << jac_one << " Jacobians, within-cell evaluations " << calls_one << " one column at a "
+                             << "time, " << calls_grouped << " grouped");
 }

@@ -23,6 +23,9 @@ Model::Model(const ModelParams& params)
         pair_gap_ = pair_gap_ > 0 ? std::min(pair_gap_, term->pair_gap()) : term->pair_gap();
       }
       between_cells_.push_back(term.get());  // only the terms that read a broad phase act between cells
+    } else if (cell_reach_ >= 0) {
+      const int reach = term->chain_reach();
+      cell_reach_ = reach < 0 ? -1 : std::max(cell_reach_, reach);
     }
     if (!biofilm_term_ && term->biofilm()) biofilm_term_ = term.get();
     terms_.push_back(std::move(term));

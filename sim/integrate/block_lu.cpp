@@ -127,17 +127,20 @@ bool within_band(const double* A) {
   }
 }
 
-// kN > 0: on a local copy, so that the compiler sees a small array of known size that nothing
-// else can alias and vectorises the constant-count loops without run-time checks; the same
-// operations on each element in the same order as at a run-time size. banded: the block is
-// within band_of(kN) of its diagonal (within_band), factored by the banded variant.
+// A = d I - Jc factored into A (kN x kN, column-major), its pivots into piv; banded: 1 (within
+// band_of(kN)), 0 (not), -1 (not known: checked here, and returned). kN > 0: on a local copy, so
+// that the compiler sees a small array of known size that nothing else can alias and vectorises
+// the constant-count loops without run-time checks; the same operations on each element in the
+// same order as at a run-time size.
 template <int kN>
-void factor(double* A, int* piv, int n_runtime, bool banded) {
+bool factor(const double* Jc, double d, double* A, int* piv, int n_runtime, int banded) {
   if constexpr (kN > 0) {
     double M[kN * kN];
-    for (int k = 0; k < kN * kN; ++k) M[k] = A[k];
+    for (int k = 0; k < kN * kN; ++k) M[k] = -Jc[k];
+    for (int i = 0; i < kN; ++i) M[i + i * kN] += d;
+    const bool within = banded < 0 ? within_band<kN>(M) : banded > 0;
     if constexpr (band_of(kN) > 0) {
-      if (banded)
+      if (within)
         eliminate_banded<kN, band_of(kN), band_of(kN)>(M, piv);
       else
         eliminate<kN>(M, piv, kN);
@@ -145,8 +148,13 @@ void factor(double* A, int* piv, int n_runtime, bool banded) {
       eliminate<kN>(M, piv, kN);
     }
     for (int k = 0; k < kN * kN; ++k) A[k] = M[k];
+    return within;
   } else {
+    const size_t sq = static_cast<size_t>(n_runtime) * n_runtime;
+    for (size_t k = 0; k < sq; ++k) A[k] = -Jc[k];
+    for (int i = 0; i < n_runtime; ++i) A[i + static_cast<size_t>(i) * n_runtime] += d;
     eliminate<0>(A, piv, n_runtime);
+    return false;
   }
 }
 
@@ -182,7 +190,8 @@ void with_size(int nb, Fn&& fn) {
 
 }  // namespace
 
-void BlockLU::factorize(const double* J, int nb, int blocks, double d) {
+void BlockLU::factorize(const double* J, int nb, int blocks, double d, bool same_J) {
+  const bool known = same_J && nb == nb_ && blocks == blocks_ && banded_.size() == static_cast<size_t>(blocks);
   nb_ = nb;
   blocks_ = blocks;
   const size_t sq = static_cast<size_t>(nb) * nb;
@@ -192,13 +201,9 @@ void BlockLU::factorize(const double* J, int nb, int blocks, double d) {
   with_size(nb, [&](auto K) {
 #pragma omp parallel for schedule(static) if (blocks > 64)
     for (int c = 0; c < blocks; ++c) {
-      double* A = lu_.data() + sq * c;
-      const double* Jc = J + sq * c;
-      for (size_t k = 0; k < sq; ++k) A[k] = -Jc[k];
-      for (int i = 0; i < nb; ++i) A[i + static_cast<size_t>(i) * nb] += d;
-      const bool banded = within_band<K.value>(A);
-      banded_[static_cast<size_t>(c)] = banded;
-      factor<K.value>(A, piv_.data() + static_cast<size_t>(nb) * c, nb, banded);
+      const int band = known ? banded_[static_cast<size_t>(c)] : -1;
+      banded_[static_cast<size_t>(c)] =
+          factor<K.value>(J + sq * c, d, lu_.data() + sq * c, piv_.data() + static_cast<size_t>(nb) * c, nb, band);
     }
   });
 }

@@ -124,26 +124,48 @@ void Rosenbrock::compute_jacobian(OdeSystem& sys, double t, const Positions& y) 
   // contacts between blocks into the blocks: two cells touching at particles of the same index
   // are perturbed together, and the pair's stiffness cancels or turns positive (docs/NUMERICS.md).
   const bool local = block_jacobian_ && sys.block_rhs(y, fcell_);
-  for (int k = 0; k < nb_; ++k) {
-    for (int side = 0; side < 2; ++side) {
-      ytmp_ = y;
-      double* yp = ytmp_.data();
-      for (int c = 0; c < blocks_; ++c) yp[c * nb_ + k] += (side ? -1 : 1) * delta[static_cast<size_t>(c * nb_ + k)];
-      if (local) {
-        sys.block_rhs(ytmp_, side ? fback_ : ftmp_);
-      } else {
-        sys.rhs(t, ytmp_, side ? fback_ : ftmp_);
-        ++stats_.rhs_evaluations;
+  // Grouped differences (docs/NUMERICS.md "Grouped differences"): a block's row i reads rows
+  // within R of it (block_reach), so coordinate d of rows g, g + stride, g + 2 stride, ...
+  // (stride 2 R + 1) is perturbed at once, each column taking only the rows within R of its own:
+  // the others depend on it not at all, and are exactly 0 as one column at a time gives them.
+  const int D = static_cast<int>(y.cols()), rows_per_block = nb_ / D;
+  const int reach = local ? sys.block_reach() : -1;
+  const int stride = reach >= 0 ? std::min(rows_per_block, 2 * reach + 1) : rows_per_block;
+  for (int g = 0; g < stride; ++g) {
+    for (int d = 0; d < D; ++d) {
+      for (int side = 0; side < 2; ++side) {
+        ytmp_ = y;
+        double* yp = ytmp_.data();
+        for (int c = 0; c < blocks_; ++c)
+          for (int j = g; j < rows_per_block; j += stride) {
+            const int i = c * nb_ + j * D + d;
+            yp[i] += (side ? -1 : 1) * delta[static_cast<size_t>(i)];
+          }
+        if (local) {
+          sys.block_rhs(ytmp_, side ? fback_ : ftmp_);
+        } else {
+          sys.rhs(t, ytmp_, side ? fback_ : ftmp_);
+          ++stats_.rhs_evaluations;
+        }
       }
-    }
-    const double *f1 = ftmp_.data(), *f0 = local ? fcell_.data() : f0_.data(), *fm = fback_.data();
-    for (int c = 0; c < blocks_; ++c) {
-      const double inv = 1.0 / delta[static_cast<size_t>(c * nb_ + k)];
-      for (int i = 0; i < nb_; ++i) {
-        const int q = c * nb_ + i;
-        const double jf = (f1[q] - f0[q]) * inv, jb = (f0[q] - fm[q]) * inv;
-        const double minmod = jf * jb <= 0 ? 0.0 : (std::abs(jf) < std::abs(jb) ? jf : jb);
-        J_(i, c * nb_ + k) = std::abs(jf - jb) <= 0.5 * (std::abs(jf) + std::abs(jb)) ? 0.5 * (jf + jb) : minmod;
+      const double *f1 = ftmp_.data(), *f0 = local ? fcell_.data() : f0_.data(), *fm = fback_.data();
+      for (int j = g; j < rows_per_block; j += stride) {
+        const int k = j * D + d;  // the column within its block
+        // Rows of the block that can depend on column k: all, or those within R of row j.
+        const int lo = reach >= 0 ? std::max(0, j - reach) * D : 0;
+        const int hi = reach >= 0 ? std::min(rows_per_block, j + reach + 1) * D : nb_;
+        for (int c = 0; c < blocks_; ++c) {
+          const double inv = 1.0 / delta[static_cast<size_t>(c * nb_ + k)];
+          double* Jc = &J_(0, c * nb_ + k);
+          for (int i = 0; i < lo; ++i) Jc[i] = 0.0;
+          for (int i = lo; i < hi; ++i) {
+            const int q = c * nb_ + i;
+            const double jf = (f1[q] - f0[q]) * inv, jb = (f0[q] - fm[q]) * inv;
+            const double minmod = jf * jb <= 0 ? 0.0 : (std::abs(jf) < std::abs(jb) ? jf : jb);
+            Jc[i] = std::abs(jf - jb) <= 0.5 * (std::abs(jf) + std::abs(jb)) ? 0.5 * (jf + jb) : minmod;
+          }
+          for (int i = hi; i < nb_; ++i) Jc[i] = 0.0;
+        }
       }
     }
   }
@@ -171,7 +193,7 @@ void Rosenbrock::solve_stage(OdeSystem& sys, Positions& u) {
 }
 
 void Rosenbrock::factorize(double h) {
-  lu_.factorize(J_.data(), nb_, blocks_, 1.0 / (h * g));
+  lu_.factorize(J_.data(), nb_, blocks_, 1.0 / (h * g), /*same_J=*/h_factored_ > 0);
   h_factored_ = h;
   ++factorizations_;
 }

@@ -76,6 +76,13 @@ class ForceTerm {
   // that read it).
   virtual bool needs_grid() const { return false; }
   virtual double reach() const { return 0; }
+  // A term within cells (not needs_grid): the largest |i - j| over the particles j of a cell
+  // whose positions its force on particle i of that cell reads, reading ctx.axes at i counting
+  // as reading i - 1 and i + 1 (the tangent's neighbours); -1: not stated, any particle of the
+  // cell. The stiff integrator differences the particles 2 R + 1 apart together, as their
+  // Jacobian columns share no row (docs/NUMERICS.md "Grouped differences"); a test moves far
+  // particles and checks each law's forces do not change.
+  virtual int chain_reach() const { return -1; }
   // A term between cells (needs_grid) that builds its own broad phase in prepare() over the few
   // segments it acts on and never reads ctx.grid: the shared grid is neither built nor widened
   // for its reach (HeadTailGuiding: heads and tails only, docs/NUMERICS.md "Kernel cost").

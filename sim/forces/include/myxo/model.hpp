@@ -43,6 +43,10 @@ class Model {
   // per-cell Jacobian is taken of, where perturbing one coordinate of every cell at once is
   // exact. False (v untouched) in scenes whose within-cell terms need a shared pass (3D biofilm).
   bool cell_velocity(const Population& pop, const Positions& r, Positions& v);
+  // How far along a cell cell_velocity()'s velocity of particle i reads positions: the largest
+  // ForceTerm::chain_reach() of the terms within cells, at least 1 (the drag's body axes at i
+  // read i - 1 and i + 1); -1 if some term does not state its reach.
+  int cell_reach() const { return cell_reach_; }
   // Adds to the block-diagonal velocity Jacobian J ((D N) x (D N cells), CellStiffness's layout)
   // the terms' stiffness between cells on each cell's own particles, times the mobility at r
   // (docs/MODEL.md D74): the part of dr/dt's derivative that cell_velocity() leaves out, as far
@@ -119,6 +123,7 @@ class Model {
   double grid_reach_ = 0;     // the largest reach of the terms that read it (m)
   bool pairs_needed_ = false; // some term reads the list's candidate pairs
   int pair_gap_ = 0;          // the least pair_gap() of those terms (0: none yet)
+  int cell_reach_ = 1;        // cell_reach()
   NeighbourList list_;        // the broad phase, kept across evaluations (D73)
   std::vector<std::vector<PairCoupling>> couplings_;  // add_cell_stiffness()'s, per block of cells
   std::vector<const ForceTerm*> between_cells_;  // the terms that read the broad phase (add_cell_stiffness)

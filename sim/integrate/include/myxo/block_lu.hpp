@@ -18,7 +18,9 @@ class BlockLU {
  public:
   // Factors blocks M_c = d I - J_c, where J holds the blocks side by side, column-major with
   // leading dimension nb (J_c at J + c nb^2). Blocks are split over OpenMP threads when many.
-  void factorize(const double* J, int nb, int blocks, double d);
+  // same_J: J is unchanged since the last call (only d differs), so each block's band, which d
+  // does not change, is taken from that call instead of read again (ignored if the sizes differ).
+  void factorize(const double* J, int nb, int blocks, double d, bool same_J = false);
   // x_c <- M_c^-1 x_c for every block; x holds the blocks' vectors one after the other.
   void solve_in_place(double* x) const;
   int block_size() const { return nb_; }

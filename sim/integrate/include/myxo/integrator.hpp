@@ -23,6 +23,10 @@ class OdeSystem {
   // block-diagonal Jacobian: perturbing one coordinate of every block at once then leaks nothing
   // from one block into another. False (dydt untouched) when the system has no such split.
   virtual bool block_rhs(const Positions& /*y*/, Positions& /*dydt*/) { return false; }
+  // How many rows apart within a block block_rhs() reads y: its rows i depend on rows j with
+  // |i - j| <= R only, so rows more than 2 R apart share no Jacobian row and their columns can
+  // be differenced together. -1: not known (any row of the block).
+  virtual int block_reach() const { return -1; }
   // Adds to the block-diagonal Jacobian J of block_rhs (block_rows() D rows, one block after the
   // other in its columns) an approximation of what couples blocks, on each block's own rows and
   // columns (the myxo model: the contacts' stiffness, docs/MODEL.md D74). False (J untouched)

@@ -9,7 +9,8 @@
 // = n rows (one cell), by coloured two-sided differences: coordinate k of every
 // block is perturbed at once. With block_jacobian they differentiate
 // OdeSystem::block_rhs, the terms within cells (exact under the colouring; not
-// counted in stats().rhs_evaluations), and the contacts are explicit, unless block_coupling
+// counted in stats().rhs_evaluations; rows more than 2 OdeSystem::block_reach() apart perturbed
+// together, the same Jacobian in half the evaluations), and the contacts are explicit, unless block_coupling
 // adds OdeSystem::add_block_coupling (each contact's stiffness on its own cells, D74);
 // otherwise the whole rhs (two counted evaluations per block coordinate), into whose blocks
 // the contacts leak. Stage systems

@@ -86,6 +86,7 @@ class Simulation final : private OdeSystem {
   void rhs(double /*t*/, const Positions& y, Positions& dydt) override { model_.velocity(pop_, y, dydt); }
   int block_rows() const override { return pop_.N; }
   bool block_rhs(const Positions& y, Positions& dydt) override { return model_.cell_velocity(pop_, y, dydt); }
+  int block_reach() const override { return model_.cell_reach(); }
   bool add_block_coupling(const Positions& y, Eigen::MatrixXd& J) override {
     return model_.add_cell_stiffness(pop_, y, J);
   }

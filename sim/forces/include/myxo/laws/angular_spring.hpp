@@ -12,6 +12,7 @@ class AngularSpring final : public ForceTerm {
   // l_min: shortest lever arm (docs/MODEL.md D24); 0 = the thesis's 1 / |l| at any length.
   explicit AngularSpring(double k_a, double l_min = 0) : k_(k_a), l_min2_(l_min * l_min) {}
   std::string name() const override { return "AngularSpring"; }
+  int chain_reach() const override { return 2; }  // the bends at i - 1, i, i + 1, each of three particles
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   std::optional<double> energy(const ForceContext& ctx, int first, int last) const override;
  private:

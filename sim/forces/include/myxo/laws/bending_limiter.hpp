@@ -12,6 +12,7 @@ class BendingLimiter final : public ForceTerm {
  public:
   BendingLimiter(double k_c, double reach) : k_(k_c), reach_(reach) {}
   std::string name() const override { return "BendingLimiter"; }
+  int chain_reach() const override { return 2; }  // r_i against r_(i-2) and r_(i+2)
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   std::optional<double> energy(const ForceContext& ctx, int first, int last) const override;
  private:

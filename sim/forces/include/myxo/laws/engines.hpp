@@ -10,6 +10,7 @@ class DistributedEngine final : public ForceTerm {
  public:
   explicit DistributedEngine(double F_e) : F_(F_e) {}
   std::string name() const override { return "DistributedEngine"; }
+  int chain_reach() const override { return 1; }  // along the tangent at i
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   bool engine() const override { return true; }
  private:
@@ -21,6 +22,7 @@ class RearEngine final : public ForceTerm {
  public:
   explicit RearEngine(double F_e) : F_(F_e) {}
   std::string name() const override { return "RearEngine"; }
+  int chain_reach() const override { return 1; }  // along the tangent at the trailing particle
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   bool engine() const override { return true; }
  private:

@@ -10,6 +10,7 @@ class LinearSpring final : public ForceTerm {
  public:
   LinearSpring(double k_l, double l0) : k_(k_l), l0_(l0) {}
   std::string name() const override { return "LinearSpring"; }
+  int chain_reach() const override { return 1; }  // the springs to i - 1 and i + 1 (a zero-length one, degenerate: further)
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   std::optional<double> energy(const ForceContext& ctx, int first, int last) const override;
  private:

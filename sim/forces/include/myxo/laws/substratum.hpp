@@ -24,6 +24,7 @@ class Substratum final : public ForceTerm {
  public:
   Substratum(double k_r, double W) : k_(k_r), half_w_(0.5 * W) {}
   std::string name() const override { return "Substratum"; }
+  int chain_reach() const override { return 0; }  // r_i alone
   void add(const ForceContext& ctx, int first, int last, Positions& F) const override;
   std::optional<double> energy(const ForceContext& ctx, int first, int last) const override;
  private:
