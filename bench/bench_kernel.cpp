@@ -67,6 +67,13 @@ int main(int argc, char** argv) {
   if (settle > 0) sim.advance_to(settle);
   const Population& pop = sim.population();
   Model model(m);
+  {
+    Positions v;
+    model.velocity(pop, pop.r, v);
+    const double segments = double(pop.cells()) * (pop.N - 1);
+    std::printf("Verlet list: %.2f candidate pairs per segment (%zu pairs, %d segments)\n",
+                double(model.neighbour_list().pairs()) / segments, model.neighbour_list().pairs(), int(segments));
+  }
   std::printf("%8s %8s %8s %10s %14s %8s\n", "cells", "threads", "stretch", "evals", "ns/particle", "ratio");
   std::vector<double> base;
   for (int th : threads) {

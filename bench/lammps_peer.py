@@ -26,6 +26,10 @@ LAMMPS has no anisotropic drag, no segment-segment contacts, no reversals and no
 it is a cost peer, not a physics reference. The force-evaluation runs use dopri5, whose every
 evaluation is a whole right-hand side (rosenbrock's Jacobian evaluates only the terms within
 cells and is not counted as rhs evaluations), so wall_s / rhs_evaluations is the cost of one.
+That figure includes the first simulated seconds, where dopri5's step grows past its stability
+limit and some trial stages explode (segments of tens of um: the broad phase is then nearly all
+pairs); "after the start" is the same run continued to twice as long, minus the first run:
+the cost per evaluation from --force-seconds on.
 The throughput runs use the scenario as shipped (Movie 2.6: rosenbrock at 2.5e-9 since
 2026-12-20), or what --myxo-set changes; costs are from myxo's own summary.json.
 
@@ -53,10 +57,10 @@ def run(cmd, **kw):
     return p.stdout, time.monotonic() - t0
 
 
-def myxo_run(args, out, cells, minutes, threads, extra=()):
+def myxo_run(args, out, cells, minutes, threads, extra=(), frame_interval=None):
     shutil.rmtree(out, ignore_errors=True)
     cmd = [args.myxo, "run", args.scenario, "--set", f"init.cells={cells}", "--set", f"output.duration={minutes}",
-           "--set", f"output.frame_interval={minutes}", "--threads", str(threads), "--out", out]
+           "--set", f"output.frame_interval={frame_interval or minutes}", "--threads", str(threads), "--out", out]
     for s in list(args.myxo_set) + list(extra):
         cmd += ["--set", s]
     run(cmd)
@@ -190,13 +194,19 @@ def main():
         os.makedirs(d, exist_ok=True)
         s0 = myxo_run(args, os.path.join(d, "init"), cells, 0.001, 1)
         p = write_lammps_inputs(d, os.path.join(d, "init", "trajectory.h5"), s0)
-        lf, mf, l2, m2 = [], [], [], []
+        lf, mf, ms, l2, m2 = [], [], [], [], []
         for _ in range(args.repeat):
             steps = max(10, int(round(args.force_seconds / args.dt)))
             lf.append(lammps(d, p, steps, args.dt, 1, args.lmp, args.axis_every)["ns_per_bead_step"])
-            s = myxo_run(args, os.path.join(d, "force"), cells, args.force_seconds / 60, 1,
-                         ["solver.integrator=dopri5", "solver.atol=2.5e-10"])
+            dopri5 = ["solver.integrator=dopri5", "solver.atol=2.5e-10"]
+            s = myxo_run(args, os.path.join(d, "force"), cells, args.force_seconds / 60, 1, dopri5)
             mf.append(s["timing"]["wall_s"] / (s["counts"]["rhs_evaluations"] * p["particles"]) * 1e9)
+            # The same run on to twice as long (the same steps up to the first frame): the cost of
+            # the evaluations after the start, whose trial stages can explode (NUMERICS).
+            s2 = myxo_run(args, os.path.join(d, "force2"), cells, 2 * args.force_seconds / 60, 1, dopri5,
+                          args.force_seconds / 60)
+            ms.append((s2["timing"]["wall_s"] - s["timing"]["wall_s"]) * 1e9 /
+                      ((s2["counts"]["rhs_evaluations"] - s["counts"]["rhs_evaluations"]) * p["particles"]))
             steps = max(10, int(round(args.minutes * 60 / args.dt)))
             l2.append(lammps(d, p, steps, args.dt, 2, args.lmp, args.axis_every)["sim_per_wall"])
             s = myxo_run(args, os.path.join(d, "rate"), cells, args.minutes, 2)
@@ -204,7 +214,10 @@ def main():
         print(f"{cells:5d}  {median(lf):13.1f}  {median(mf):15.1f}  {median(lf) / median(mf):10.2f}x"
               f" | {median(l2):14.2f}  {median(m2):14.2f}  {median(m2) / median(l2):13.3f}x")
         print(f"       ranges: LAMMPS {min(lf):.1f}-{max(lf):.1f}, myxo {min(mf):.1f}-{max(mf):.1f} ns;"
-              f" LAMMPS {min(l2):.2f}-{max(l2):.2f}, myxo {min(m2):.2f}-{max(m2):.2f} sim s/wall s", flush=True)
+              f" LAMMPS {min(l2):.2f}-{max(l2):.2f}, myxo {min(m2):.2f}-{max(m2):.2f} sim s/wall s")
+        print(f"       after the start: myxo from {args.force_seconds:g} to {2 * args.force_seconds:g} simulated s"
+              f" {median(ms):.1f} ns/particle-rhs ({min(ms):.1f}-{max(ms):.1f}), force ratio"
+              f" {median(lf) / median(ms):.2f}x", flush=True)
     if not args.keep:
         shutil.rmtree(work, ignore_errors=True)
 
