@@ -68,7 +68,7 @@ void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
   const int spc = pop.N - 1, nseg = pop.cells() * spc;
   const double lim = (reach_ + skin_) * NeighbourGrid::kMargin;
   start_.assign(static_cast<size_t>(nseg) + 1, 0);
-  partners_.clear();
+  found_.clear();
   for (int s = 0; s < nseg; ++s) {
     const int cs = s / spc, is = s - cs * spc, ps = pop.segment_row(s);
     const V a1 = at<D>(r, ps), b1 = at<D>(r, ps + 1);
@@ -82,10 +82,20 @@ void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
       // The two bounding boxes farther apart than reach + skin along some axis: no point of one
       // comes within reach of the other while every point moves less than skin/2.
       if (boxes_farther_than<D>(a1, b1, a2, b2, lim)) return;
-      partners_.push_back({q, pq});
+      if (s < q) {
+        found_.push_back({s, {q, pq}});
+      } else {
+        found_.push_back({q, {s, ps}});
+      }
+      ++start_[static_cast<size_t>(found_.back().first) + 1];
     });
-    start_[static_cast<size_t>(s) + 1] = static_cast<int>(partners_.size());
   }
+  // Each pair under its lower id, in the order found (a counting sort).
+  for (int s = 0; s < nseg; ++s) start_[static_cast<size_t>(s) + 1] += start_[static_cast<size_t>(s)];
+  partners_.resize(found_.size());
+  std::vector<int>& fill = fill_;
+  fill.assign(start_.begin(), start_.end() - 1);
+  for (const auto& [lo, partner] : found_) partners_[static_cast<size_t>(fill[static_cast<size_t>(lo)]++)] = partner;
 }
 
 bool NeighbourList::update(const Population& pop, const Positions& r, double reach, double box, bool pairs,

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <type_traits>
 
 #include "myxo/cell_stiffness.hpp"
 #include "myxo/laws/segment_contact.hpp"
@@ -120,12 +121,13 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
         const int s = c * spc + i;
         const int own_row = c * N + i;
         const size_t begin = out.size();
-        // Candidate y (first particle row py) of s: solved if it is a contact.
-        const auto solve = [&](int y, int py) {
+        // Candidate y (first particle row py) of s: solved if it is a contact. above: y > s is
+        // known (the Verlet list's partners), so s is segment 1 without a test.
+        const auto solve = [&](int y, int py, auto above) {
           const int cy = py - y, iy = y - cy * spc;  // (row = segment + cell: p = c N + i, s = c (N - 1) + i)
-          if (y == s || (cy == c && std::abs(i - iy) < gap_)) return;  // neighbours along one cell
+          if ((!above && y == s) || (cy == c && std::abs(i - iy) < gap_)) return;  // neighbours along one cell
           // The pair in its canonical order: the lower segment id is segment 1.
-          const bool s_lo = s < y;
+          const bool s_lo = above || s < y;
           const int lo = s_lo ? s : y, hi = s_lo ? y : s;
           const int ps = s_lo ? own_row : py, pq = s_lo ? py : own_row;
           const int i1 = s_lo ? i : iy, j = s_lo ? iy : i;
@@ -168,9 +170,11 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
           out.push_back(ct);
         };
         if (ctx.list && ctx.list->has_pairs()) {
-          for (const NeighbourList::Partner* p = ctx.list->begin(s); p != ctx.list->end(s); ++p) solve(p->q, p->row);
+          for (const NeighbourList::Partner* p = ctx.list->begin(s); p != ctx.list->end(s); ++p)
+            solve(p->q, p->row, std::true_type{});
         } else {
-          ctx.grid->template for_each_candidate_once<D>(s, [&](int y) { solve(y, ctx.pop.segment_row(y)); });
+          ctx.grid->template for_each_candidate_once<D>(
+              s, [&](int y) { solve(y, ctx.pop.segment_row(y), std::false_type{}); });
         }
         L.own_begin[static_cast<size_t>(s)] = static_cast<int>(begin);
         L.own_end[static_cast<size_t>(s)] = static_cast<int>(out.size());

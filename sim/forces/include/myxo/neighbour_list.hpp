@@ -10,6 +10,7 @@
 // point of a segment moved less than skin/2, so a gap between them shrank by less than skin) and
 // it is not two segments of one cell fewer than `same_cell_gap` apart along it (the pairs a term
 // never solves).
+#include <utility>
 #include <vector>
 
 #include "myxo/neighbour_grid.hpp"
@@ -38,8 +39,8 @@ class NeighbourList {
               int same_cell_gap = 1);
 
   const NeighbourGrid& grid() const { return grid_; }
-  // Partners of segment s, each pair {s, q} listed under exactly one of its two segments (as
-  // NeighbourGrid::for_each_candidate_once at the build). Only after update(..., pairs = true).
+  // Partners q > s of segment s: each pair listed once, under its lower segment id (the
+  // canonical order the narrow phase solves it in). Only after update(..., pairs = true).
   const Partner* begin(int s) const { return partners_.data() + start_[static_cast<size_t>(s)]; }
   const Partner* end(int s) const { return partners_.data() + start_[static_cast<size_t>(s) + 1]; }
   bool has_pairs() const { return has_pairs_; }
@@ -60,6 +61,8 @@ class NeighbourList {
   int gap_ = 1;  // same_cell_gap of the pairs
   std::vector<int> start_;
   std::vector<Partner> partners_;
+  std::vector<std::pair<int, Partner>> found_;  // build_pairs: (lower id, partner) as found
+  std::vector<int> fill_;                        // build_pairs: the next slot per segment
   long builds_ = 0;
 };
 
