@@ -165,7 +165,7 @@ TEST_CASE("Verlet list (D73): kept while every particle is within skin/2, the sa
   }
 }
 
-TEST_CASE("Verlet list pairs: every pair within reach + skin at the build, none whose boxes are farther, no near neighbours along a cell") {
+TEST_CASE("Verlet list pairs: under their lower id, every pair within reach + skin at the build, none whose boxes are farther, no near neighbours along a cell") {
   for (double box : {std::sqrt(150 / 5e10), 0.0}) {
     for (int gap : {1, 2, 3}) {
       CAPTURE(box);
@@ -175,10 +175,12 @@ TEST_CASE("Verlet list pairs: every pair within reach + skin at the build, none 
       NeighbourList list;
       list.update(pop, pop.r, kCell.W, box, true, gap);
       const int spc = pop.N - 1, nseg = pop.cells() * spc;
-      // Listed: each pair once, under one of its segments, with its row.
+      // Listed: each pair once, under its lower segment id (the narrow phase relies on it), with
+      // the other's row.
       std::vector<std::vector<char>> listed(static_cast<size_t>(nseg), std::vector<char>(static_cast<size_t>(nseg), 0));
       for (int s = 0; s < nseg; ++s)
         for (const NeighbourList::Partner* p = list.begin(s); p != list.end(s); ++p) {
+          CHECK(p->q > s);
           CHECK(p->row == pop.segment_row(p->q));
           CHECK(listed[static_cast<size_t>(std::min(s, p->q))][static_cast<size_t>(std::max(s, p->q))] == 0);
           listed[static_cast<size_t>(std::min(s, p->q))][static_cast<size_t>(std::max(s, p->q))] = 1;
