@@ -348,3 +348,40 @@ TEST_CASE("an H5MD 3D frame starts a model.dim = 3 run as it is and is refused w
   CHECK(q.dim() == 3);
   CHECK(q.r == sim.population().r);
 }
+
+TEST_CASE("3D: cell_velocity holds the last evaluation's biofilm membership: the velocity of the terms within "
+          "cells there, no engine on a cell outside the biofilm, none before any evaluation") {
+  const ModelParams m = open_3d();
+  Population p;
+  p.resize(2, m.cell.N, 3);
+  place(p, 0, 0, 0, 0.25 * um);     // on the substratum: in the biofilm
+  place(p, 1, 0, 5 * um, 3.0 * um);  // 3 um up, alone: outside it (surface tension, no engine)
+  p.restricted.assign(static_cast<size_t>(p.particles()), 0);
+  Model model(m);
+  Positions v, vc;
+  CHECK_FALSE(model.cell_velocity(p, p.r, vc));  // no membership yet
+  model.velocity(p, p.r, v);
+  REQUIRE(model.cell_velocity(p, p.r, vc));
+  // Cell 0 touches no other cell: the terms within it are all that acts but its own segments i,
+  // i + 2, which l0 = W puts 1 ulp inside W of each other (a contact of 1e-22 m), so the two
+  // agree to rounding; cell 1 differs by the surface tension, which is not a term within cells.
+  const double tol = 1e-9 * m.cell.v_b;
+  for (int i = 0; i < p.N; ++i)
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(vc(i, k) - v(i, k)) <= tol);
+  CHECK(vc.row(0).norm() == doctest::Approx(m.cell.v_b).epsilon(1e-6));  // its engine: F^e / N per particle
+  for (int i = p.N; i < 2 * p.N; ++i) {
+    CHECK(std::abs(vc(i, 0) - v(i, 0)) <= tol);
+    CHECK(std::abs(vc(i, 1) - v(i, 1)) <= tol);
+    CHECK(vc(i, 2) > v(i, 2) + 1e3 * tol);  // the surface tension pulls the lifted cell down, only in v
+    CHECK(std::abs(vc(i, 0)) <= tol);        // and no engine
+  }
+  // Held: cell 1 moved onto the substratum gets its engine only once velocity() has run there.
+  Positions r = p.r;
+  for (int i = p.N; i < 2 * p.N; ++i) r(i, 2) = 0.25 * um;
+  Positions held, fresh, now;
+  REQUIRE(model.cell_velocity(p, r, held));
+  CHECK(held.row(p.N).norm() <= tol);
+  model.velocity(p, r, fresh);
+  REQUIRE(model.cell_velocity(p, r, now));
+  CHECK(now.row(p.N).norm() == doctest::Approx(m.cell.v_b).epsilon(1e-6));
+}

@@ -61,7 +61,9 @@ void Model::accumulate(const Population& pop, const Positions& r, int first, int
   const int N = pop.N;
   compute_body_axes(pop, r, first, last, axes_, p_.rules);
   F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
-  const ForceContext ctx = within_cells ? ForceContext{pop, r, axes_, nullptr, nullptr} : context(pop, r);
+  const ForceContext ctx = within_cells
+                               ? ForceContext{pop, r, axes_, nullptr, biofilm_term_ ? biofilm_term_->biofilm() : nullptr}
+                               : context(pop, r);
   for (const auto& t : terms_)
     if (!within_cells || !t->needs_grid()) t->add(ctx, first, last, F_);
 }
@@ -96,7 +98,10 @@ void Model::velocity(const Population& pop, const Positions& r, Positions& v) {
 }
 
 bool Model::cell_velocity(const Population& pop, const Positions& r, Positions& v) {
-  if (biofilm_term_) return false;
+  if (biofilm_term_) {  // 3D: the membership of the last whole evaluation, held (header)
+    const std::vector<uint8_t>* in = biofilm_term_->biofilm();
+    if (!in || in->size() != static_cast<size_t>(r.rows())) return false;
+  }
   size_buffers(r);
   last_valid_ = false;  // F_ and axes_ are about to be overwritten
   drift(pop, r, v, true);

@@ -41,7 +41,11 @@ class Model {
   // dr/dt from the terms that act within cells only (every term that does not read the broad
   // phase: springs, engines, the bending limiter, the substratum): what the stiff integrator's
   // per-cell Jacobian is taken of, where perturbing one coordinate of every cell at once is
-  // exact. False (v untouched) in scenes whose within-cell terms need a shared pass (3D biofilm).
+  // exact. 3D: the biofilm membership (which decides which particles have an engine) is the one
+  // of the last velocity() evaluation, held fixed: it is piecewise constant in the positions, so
+  // the derivative is the true one away from its switches (the stiff integrator evaluates
+  // velocity() at the state it then differentiates at). False (v untouched) if no membership has
+  // been computed yet for this population.
   bool cell_velocity(const Population& pop, const Positions& r, Positions& v);
   // How far along a cell cell_velocity()'s velocity of particle i reads positions: the largest
   // ForceTerm::chain_reach() of the terms within cells, at least 1 (the drag's body axes at i
