@@ -43,9 +43,9 @@ class Model {
   // per-cell Jacobian is taken of, where perturbing one coordinate of every cell at once is
   // exact. 3D: the biofilm membership (which decides which particles have an engine) is the one
   // of the last velocity() evaluation, held fixed: it is piecewise constant in the positions, so
-  // the derivative is the true one away from its switches (the stiff integrator evaluates
-  // velocity() at the state it then differentiates at). False (v untouched) if no membership has
-  // been computed yet for this population.
+  // the derivative is the true one away from its switches (Rosenbrock takes its Jacobian at the
+  // state of its last velocity() call, except on a retry after a non-finite estimate, where any
+  // approximation serves a W-method). False (v untouched) if no membership has been computed yet.
   bool cell_velocity(const Population& pop, const Positions& r, Positions& v);
   // How far along a cell cell_velocity()'s velocity of particle i reads positions: the largest
   // ForceTerm::chain_reach() of the terms within cells, at least 1 (the drag's body axes at i
