@@ -61,9 +61,11 @@ void Model::accumulate(const Population& pop, const Positions& r, int first, int
   const int N = pop.N;
   compute_body_axes(pop, r, first, last, axes_, p_.rules);
   F_.middleRows(static_cast<Eigen::Index>(first) * N, static_cast<Eigen::Index>(last - first) * N).setZero();
-  const ForceContext ctx = within_cells
-                               ? ForceContext{pop, r, axes_, nullptr, biofilm_term_ ? biofilm_term_->biofilm() : nullptr}
-                               : context(pop, r);
+  ForceContext ctx = context(pop, r);
+  if (within_cells) {  // no term within cells reads the broad phase
+    ctx.grid = nullptr;
+    ctx.list = nullptr;
+  }
   for (const auto& t : terms_)
     if (!within_cells || !t->needs_grid()) t->add(ctx, first, last, F_);
 }
