@@ -20,11 +20,23 @@ add_library(myxo_render STATIC
   src/scene.cpp
   src/renderer.cpp
   src/test_scenes.cpp
-  src/video_writer.cpp)
+  src/video_writer.cpp
+  src/codec_loader.cpp)
 target_include_directories(myxo_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(myxo_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(myxo_render PRIVATE GL_GLEXT_PROTOTYPES
   MYXO_FONT_PATH="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
-target_link_libraries(myxo_render PUBLIC myxo_core opencv_core opencv_imgproc opencv_imgcodecs
-  opencv_videoio opencv_freetype PRIVATE PkgConfig::OSMESA Threads::Threads)
+target_link_libraries(myxo_render PUBLIC myxo_core opencv_core opencv_imgproc opencv_freetype
+  PRIVATE PkgConfig::OSMESA Threads::Threads ${CMAKE_DL_LIBS})
+
+# The encoders (imgcodecs, videoio: ~180 shared libraries with FFmpeg and GStreamer) in a module
+# that the renderer loads on first use (src/codec.hpp), so that a myxo process which writes no
+# image does not pay 0.25 s to load them.
+add_library(myxo_codec MODULE src/codec_module.cpp)
+target_link_libraries(myxo_codec PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
+target_include_directories(myxo_codec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+set_target_properties(myxo_codec PROPERTIES PREFIX "lib" OUTPUT_NAME myxo_codec)
+set_source_files_properties(src/codec_loader.cpp PROPERTIES
+  COMPILE_DEFINITIONS "MYXO_CODEC_MODULE=\"$<TARGET_FILE:myxo_codec>\"")
+add_dependencies(myxo_render myxo_codec)

@@ -15,7 +15,7 @@ foreach(src IN LISTS test_sources)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE myxo_doctest_main doctest::doctest)
   if(name MATCHES "^test_render")
-    target_link_libraries(${name} PRIVATE myxo_render)
+    target_link_libraries(${name} PRIVATE myxo_render opencv_imgcodecs opencv_videoio)  # to read back
   else()
     target_link_libraries(${name} PRIVATE myxo_test_all)
   endif()

@@ -34,6 +34,9 @@ check() {  # check DESCRIPTION -- command...: the command succeeds
   checks=$((checks + 1))
   if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
 }
+# The encoders load with the first image or movie (render/src/codec.hpp), not with every process:
+# with them linked, each myxo command spent 0.25 s loading ~180 libraries before main.
+check "myxo links no image or video codec library" -- bash -c "! ldd '$myxo' | grep -q -E 'opencv_(videoio|imgcodecs)'"
 printf '[cell]\nspeed = -1\n' > "$dir/range.toml"
 printf '[cell]\nsped = 4\n' > "$dir/unknown.toml"
 printf '[cell]\nspeed = "fast"\n' > "$dir/type.toml"
@@ -49,6 +52,9 @@ expect 0 "movie-2.10" -- "$myxo" list
 expect 0 "wrote" -- "$myxo" movie demo --set output.duration=0.2 --set init.cells=8 --out "$dir/tiny.mp4"
 expect 0 "wrote" -- "$myxo" run demo --set output.duration=0.2 --set init.cells=8 --out "$dir/run"
 expect 0 "wrote" -- "$myxo" render "$dir/run/trajectory.h5" --colouring cluster --frame 0.2 --out "$dir/still.png"
+# A copy of myxo beside a module that does not load falls back to the build's own.
+mkdir -p "$dir/copy" && cp "$myxo" "$dir/copy/myxo" && echo "not a library" > "$dir/copy/libmyxo_codec.so"
+expect 0 "wrote" -- "$dir/copy/myxo" render "$dir/run/trajectory.h5" --frame 0.2 --out "$dir/copy/still.png"
 [ -s "$dir/tiny.mp4" ] && [ -s "$dir/still.png" ] && [ -s "$dir/run/summary.json" ] || { echo "FAIL: outputs missing"; fails=$((fails + 1)); }
 # A run that becomes unstable (20 free rods, k^c = 10 N/m: the step collapses below the 1e-3 s floor at the
 # first contact, t ~ 1.9 s): exit 1 with one line naming time, cell and term; summary "failed" with the

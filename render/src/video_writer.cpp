@@ -14,9 +14,7 @@
 #include <system_error>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
-
+#include "codec.hpp"
 #include "myxo/render.hpp"
 
 namespace myxo::render {
@@ -88,7 +86,7 @@ void write_all(const std::string& path, const std::vector<uchar>& bytes) {
 // with encoding this one. The queue is short (a few frames), so memory stays bounded
 // and a slow encoder makes write() wait rather than pile up frames.
 struct VideoWriter::Impl {
-  cv::VideoWriter video;
+  void* video = nullptr;  // the codec module's movie writer (codec.hpp), or none
   std::string pattern;  // PNG sequence when non-empty
   std::string path;
   cv::Size size;
@@ -109,7 +107,7 @@ struct VideoWriter::Impl {
       std::snprintf(buf.data(), buf.size(), pattern.c_str(), encoded);
       write_png(buf.data(), bgr);
     } else {
-      video.write(bgr);
+      codec::api().video_write(video, bgr);
     }
     ++encoded;
   }
@@ -146,7 +144,8 @@ struct VideoWriter::Impl {
     }
     changed.notify_all();
     if (worker.joinable()) worker.join();
-    if (video.isOpened()) video.release();
+    if (video) codec::api().video_close(video);
+    video = nullptr;
     open = false;
   }
 
@@ -184,13 +183,7 @@ struct VideoWriter::Impl {
     bool last = false;  // the last frame decodes (a truncated AVI still has a rewritten header)
     {
       QuietStderr quiet;  // FFmpeg's own complaint ("moov atom not found"): ours is the one line
-      try {
-        cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-        if (cap.isOpened()) n = cap.get(cv::CAP_PROP_FRAME_COUNT);
-        cv::Mat m;
-        last = n == encoded && cap.set(cv::CAP_PROP_POS_FRAMES, n - 1) && cap.read(m) && m.size() == size;
-      } catch (const cv::Exception&) {
-      }
+      codec::api().video_probe(path, size.width, size.height, n, last);
     }
     if (n == encoded && last) return;
     if (n == encoded) discard("the movie's last frame does not decode (" + std::to_string(encoded) + " frames encoded" + disk_note() + ")");
@@ -204,13 +197,9 @@ void write_png(const std::string& path, const cv::Mat& bgr) {
   if (bgr.empty()) throw std::runtime_error("write_png: empty image for " + path);
   make_parent(path);
   std::vector<uchar> png;  // encoded in memory, then written with every write checked
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 6});
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("write_png: cannot encode " + path + ": " + e.what());
-  }
-  if (!ok) throw std::runtime_error("write_png: cannot encode " + path);
+  std::string err;
+  if (!codec::api().encode_png(bgr, 6, png, err))
+    throw std::runtime_error("write_png: cannot encode " + path + (err.empty() ? "" : ": " + err));
   write_all(path, png);
 }
 
@@ -226,21 +215,21 @@ VideoWriter::VideoWriter(const std::string& path, double fps, cv::Size size) : i
     impl_->worker = std::thread([this] { impl_->run(); });
     return;
   }
-  int fourcc = 0;
+  const char* fourcc = nullptr;
   if (ends_with(path, ".mp4")) {
     if (size.width % 2 || size.height % 2)
       throw std::runtime_error("VideoWriter: H.264 (.mp4) needs even width and height, got " +
                                std::to_string(size.width) + "x" + std::to_string(size.height));
-    fourcc = cv::VideoWriter::fourcc('a', 'v', 'c', '1');
+    fourcc = "avc1";
   } else if (ends_with(path, ".avi")) {
-    fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    fourcc = "MJPG";
   } else {
     throw std::runtime_error("VideoWriter: unknown container for '" + path +
                              "' (use .mp4, .avi, a %-pattern or a directory ending in '/')");
   }
   make_parent(path);
-  impl_->video.open(path, cv::CAP_FFMPEG, fourcc, fps, size, true);
-  if (!impl_->video.isOpened())
+  impl_->video = codec::api().video_open(path, fourcc, fps, size.width, size.height);
+  if (!impl_->video)
     throw std::runtime_error("VideoWriter: encoder cannot open '" + path + "'" + impl_->disk_note());
   impl_->open = true;
   impl_->worker = std::thread([this] { impl_->run(); });
