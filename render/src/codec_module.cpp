@@ -1,4 +1,6 @@
 // libmyxo_codec.so: the OpenCV encoders behind codec::Api (codec.hpp), loaded on first use.
+#include <memory>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -17,12 +19,10 @@ bool encode_png(const cv::Mat& bgr, int level, std::vector<unsigned char>& out, 
 }
 
 void* video_open(const std::string& path, const char* fourcc, double fps, int width, int height) {
-  auto* video = new cv::VideoWriter;
+  auto video = std::make_unique<cv::VideoWriter>();
   video->open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), fps,
               cv::Size(width, height), true);
-  if (video->isOpened()) return video;
-  delete video;
-  return nullptr;
+  return video->isOpened() ? video.release() : nullptr;
 }
 
 void video_write(void* video, const cv::Mat& bgr) { static_cast<cv::VideoWriter*>(video)->write(bgr); }
