@@ -1,13 +1,12 @@
 #include "produce_command.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "myxo/executable.hpp"
 #include "myxo/gallery.hpp"
 #include "myxo/produce.hpp"
 #include "myxo/scenario.hpp"
@@ -19,10 +18,8 @@ namespace myxo::cli {
 namespace {
 
 std::string self_exe(const char* argv0) {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n > 0) return std::string(buf, static_cast<size_t>(n));
-  return std::filesystem::absolute(argv0).string();
+  const std::string exe = executable_path();
+  return exe.empty() ? std::filesystem::absolute(argv0).string() : exe;
 }
 
 void say(const std::string& s) {

@@ -2,10 +2,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "myxo/executable.hpp"
 #include "myxo/pipeline.hpp"
 #include "myxo/sweep.hpp"
 #include "myxo/sweep_slurm.hpp"
@@ -22,7 +24,8 @@ int sweep_slurm(const SweepArgs& a, const SweepSpec& spec, const std::string& sp
   SlurmOptions o;
   o.partition = a.partition;
   o.time = a.time;
-  o.myxo = fs::read_symlink("/proc/self/exe").string();
+  o.myxo = executable_path();
+  if (o.myxo.empty()) throw std::runtime_error("cannot read /proc/self/exe: the path the Slurm tasks run");
   o.spec_path = spec_path;
   o.scenarios = scenarios_dir();
   const SlurmScript sc = write_slurm_script(spec, a.out, o);

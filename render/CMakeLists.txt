@@ -36,7 +36,6 @@ target_link_libraries(myxo_render PUBLIC myxo_core opencv_core opencv_imgproc op
 add_library(myxo_codec MODULE src/codec_module.cpp)
 target_link_libraries(myxo_codec PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
 target_include_directories(myxo_codec SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-set_target_properties(myxo_codec PROPERTIES PREFIX "lib" OUTPUT_NAME myxo_codec)
 set_source_files_properties(src/codec_loader.cpp PROPERTIES
   COMPILE_DEFINITIONS "MYXO_CODEC_MODULE=\"$<TARGET_FILE:myxo_codec>\"")
 add_dependencies(myxo_render myxo_codec)

@@ -1,58 +1,61 @@
 #include <dlfcn.h>
 
 #include <filesystem>
-#include <mutex>
 #include <stdexcept>
 #include <system_error>
 
 #include "codec.hpp"
+#include "myxo/executable.hpp"
 
 namespace myxo::render::codec {
 
 namespace {
 constexpr const char* kName = "libmyxo_codec.so";
 
-// Where to look: beside the running executable (a copied or installed myxo with its module),
-// then the module this build made (MYXO_CODEC_MODULE, its absolute path).
-std::vector<std::string> candidates() {
-  std::vector<std::string> paths;
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) paths.push_back((exe.parent_path() / kName).string());
-  paths.emplace_back(MYXO_CODEC_MODULE);
-  return paths;
-}
+struct Loaded {
+  const Api* api = nullptr;
+  std::string why;  // each path tried and why it did not serve
+};
 
-const Api* load(std::string& why) {
-  for (const std::string& path : candidates()) {
+// Beside the running executable (a copied or installed myxo with its module), then the module
+// this build made (MYXO_CODEC_MODULE, its absolute path).
+Loaded load() {
+  Loaded l;
+  const auto refuse = [&](const std::string& path, const std::string& reason) {
+    l.why += (l.why.empty() ? "" : ", ") + path + " (" + reason + ")";
+  };
+  const std::string exe = executable_path();
+  std::vector<std::string> paths;
+  if (!exe.empty()) paths.push_back((std::filesystem::path(exe).parent_path() / kName).string());
+  paths.emplace_back(MYXO_CODEC_MODULE);
+  for (const std::string& path : paths) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) {
-      why += (why.empty() ? "" : ", ") + path + " (missing)";
+      refuse(path, "missing");
       continue;
     }
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // never closed: movies may still be open
     if (!handle) {
       const char* e = ::dlerror();
-      why += (why.empty() ? "" : ", ") + path + " (" + (e ? e : "dlopen failed") + ")";
+      refuse(path, e ? e : "dlopen failed");
       continue;
     }
     using Entry = const Api* (*)();
     const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "myxo_codec_api"));
-    const Api* api = entry ? entry() : nullptr;
-    if (api && api->abi == kAbi) return api;
-    why += (why.empty() ? "" : ", ") + path + " (from another myxo build)";
+    l.api = entry ? entry() : nullptr;
+    if (l.api && l.api->abi == kAbi) return l;
+    l.api = nullptr;
+    refuse(path, "from another myxo build");
   }
-  return nullptr;
+  return l;
 }
 }  // namespace
 
 const Api& api() {
-  static std::once_flag once;
-  static const Api* loaded = nullptr;
-  static std::string why;
-  std::call_once(once, [] { loaded = load(why); });
-  if (!loaded) throw std::runtime_error(std::string("cannot load the image and movie encoders ") + kName + ": " + why);
-  return *loaded;
+  static const Loaded loaded = load();  // once, thread-safe
+  if (!loaded.api)
+    throw std::runtime_error(std::string("cannot load the image and movie encoders ") + kName + ": " + loaded.why);
+  return *loaded.api;
 }
 
 }  // namespace myxo::render::codec

@@ -86,7 +86,8 @@ void write_all(const std::string& path, const std::vector<uchar>& bytes) {
 // with encoding this one. The queue is short (a few frames), so memory stays bounded
 // and a slow encoder makes write() wait rather than pile up frames.
 struct VideoWriter::Impl {
-  void* video = nullptr;  // the codec module's movie writer (codec.hpp), or none
+  const codec::Api* codec = nullptr;  // the encoder module (codec.hpp), for a movie
+  void* video = nullptr;              // its movie writer, or none (a PNG sequence: write_png)
   std::string pattern;  // PNG sequence when non-empty
   std::string path;
   cv::Size size;
@@ -107,7 +108,7 @@ struct VideoWriter::Impl {
       std::snprintf(buf.data(), buf.size(), pattern.c_str(), encoded);
       write_png(buf.data(), bgr);
     } else {
-      codec::api().video_write(video, bgr);
+      codec->video_write(video, bgr);
     }
     ++encoded;
   }
@@ -144,7 +145,7 @@ struct VideoWriter::Impl {
     }
     changed.notify_all();
     if (worker.joinable()) worker.join();
-    if (video) codec::api().video_close(video);
+    if (video) codec->video_close(video);
     video = nullptr;
     open = false;
   }
@@ -183,7 +184,7 @@ struct VideoWriter::Impl {
     bool last = false;  // the last frame decodes (a truncated AVI still has a rewritten header)
     {
       QuietStderr quiet;  // FFmpeg's own complaint ("moov atom not found"): ours is the one line
-      codec::api().video_probe(path, size.width, size.height, n, last);
+      codec->video_probe(path, size.width, size.height, n, last);
     }
     if (n == encoded && last) return;
     if (n == encoded) discard("the movie's last frame does not decode (" + std::to_string(encoded) + " frames encoded" + disk_note() + ")");
@@ -228,7 +229,8 @@ VideoWriter::VideoWriter(const std::string& path, double fps, cv::Size size) : i
                              "' (use .mp4, .avi, a %-pattern or a directory ending in '/')");
   }
   make_parent(path);
-  impl_->video = codec::api().video_open(path, fourcc, fps, size.width, size.height);
+  impl_->codec = &codec::api();
+  impl_->video = impl_->codec->video_open(path, fourcc, fps, size.width, size.height);
   if (!impl_->video)
     throw std::runtime_error("VideoWriter: encoder cannot open '" + path + "'" + impl_->disk_note());
   impl_->open = true;
