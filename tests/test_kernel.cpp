@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "myxo/forces.hpp"
 #include "myxo/init.hpp"
@@ -219,6 +221,28 @@ TEST_CASE("Verlet list pairs: under their lower id, every pair within reach + sk
       CHECK(extra > 0);                       // boxes, not distances: some listed pairs are farther
     }
   }
+}
+
+TEST_CASE("Verlet list pairs searched by 2 threads: the same partners, in the same order, as by 1") {
+  const double box = std::sqrt(300 / 5e10);
+  Rng rng(4);
+  Population pop = init::random(kCell, 300, box, false, rng);  // 10 blocks of 32 cells: parallel
+  for (int p = 0; p < pop.particles(); ++p) pop.r(p, 0) += rng.uniform(-0.5, 0.5) * kCell.W;
+  std::vector<std::vector<std::pair<int, int>>> partners[2];
+  for (int t = 0; t < 2; ++t) {
+    omp_set_num_threads(t + 1);
+    NeighbourList list;
+    list.update(pop, pop.r, kCell.W, box, true, 2);
+    const int nseg = pop.cells() * (pop.N - 1);
+    partners[t].resize(static_cast<size_t>(nseg));
+    for (int s = 0; s < nseg; ++s)
+      for (const NeighbourList::Partner* p = list.begin(s); p != list.end(s); ++p)
+        partners[t][static_cast<size_t>(s)].emplace_back(p->q, p->row);
+  }
+  size_t pairs = 0;
+  for (const auto& l : partners[0]) pairs += l.size();
+  CHECK(pairs > 1000);
+  CHECK(partners[0] == partners[1]);
 }
 
 TEST_CASE("Model with a kept Verlet list: contacts and head-tail adhesion bit for bit those of a fresh Model") {

@@ -10,6 +10,9 @@ namespace myxo {
 
 namespace {
 
+constexpr int kBlock = 32;             // cells per work item of the pairs' search
+constexpr int kMinParallelBlocks = 8;  // as the Model's: fewer blocks, one thread
+
 // Whether some particle of r (n rows of D coordinates, row-major) is more than sqrt(lim2) from its
 // row of ref. The displacement is taken per coordinate as in the general loop this replaces
 // (minimum image in x, y when periodic: whole cells are shifted by the box, wrap_cells_into_box).
@@ -62,40 +65,50 @@ bool NeighbourList::moved_too_far(const Positions& r, double box) const {
 // near along one cell. Boxes, not closest points: the test has no division, and in the first
 // seconds of a random start the list is rebuilt often (NUMERICS "The Verlet list's pairs").
 // A non-finite coordinate fails no comparison, so such a pair is kept, as the narrow phase sees it.
+// Blocks of cells search in parallel, each into its own list; they are filed in block order, so
+// the partners are in the order one thread finds them, for any thread count.
 template <int D>
 void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
   using V = VecD<D>;
-  const int spc = pop.N - 1, nseg = pop.cells() * spc;
+  const int spc = pop.N - 1, cells = pop.cells(), nseg = cells * spc;
+  const int blocks = (cells + kBlock - 1) / kBlock;
   const double lim = (reach_ + skin_) * NeighbourGrid::kMargin;
-  start_.assign(static_cast<size_t>(nseg) + 1, 0);
-  found_.clear();
-  for (int s = 0; s < nseg; ++s) {
-    const int cs = s / spc, is = s - cs * spc, ps = pop.segment_row(s);
-    const V a1 = at<D>(r, ps), b1 = at<D>(r, ps + 1);
-    grid_.for_each_candidate_once<D>(s, [&](int q) {
-      if (q == s) return;
-      const int cq = q / spc, iq = q - cq * spc;
-      if (cq == cs && std::abs(is - iq) < gap_) return;
-      const int pq = pop.segment_row(q);
-      const V shift = periodic_shift<D>(a1, at<D>(r, pq), box_);
-      const V a2 = at<D>(r, pq) + shift, b2 = at<D>(r, pq + 1) + shift;
-      // The two bounding boxes farther apart than reach + skin along some axis: no point of one
-      // comes within reach of the other while every point moves less than skin/2.
-      if (boxes_farther_than<D>(a1, b1, a2, b2, lim)) return;
-      if (s < q) {
-        found_.push_back({s, {q, pq}});
-      } else {
-        found_.push_back({q, {s, ps}});
-      }
-      ++start_[static_cast<size_t>(found_.back().first) + 1];
-    });
+  found_.resize(static_cast<size_t>(blocks));
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    std::vector<std::pair<int, Partner>>& found = found_[static_cast<size_t>(b)];
+    found.clear();
+    for (int s = b * kBlock * spc; s < std::min(cells, (b + 1) * kBlock) * spc; ++s) {
+      const int cs = s / spc, is = s - cs * spc, ps = pop.segment_row(s);
+      const V a1 = at<D>(r, ps), b1 = at<D>(r, ps + 1);
+      grid_.for_each_candidate_once<D>(s, [&](int q) {
+        if (q == s) return;
+        const int cq = q / spc, iq = q - cq * spc;
+        if (cq == cs && std::abs(is - iq) < gap_) return;
+        const int pq = pop.segment_row(q);
+        const V shift = periodic_shift<D>(a1, at<D>(r, pq), box_);
+        const V a2 = at<D>(r, pq) + shift, b2 = at<D>(r, pq + 1) + shift;
+        // The two bounding boxes farther apart than reach + skin along some axis: no point of one
+        // comes within reach of the other while every point moves less than skin/2.
+        if (boxes_farther_than<D>(a1, b1, a2, b2, lim)) return;
+        if (s < q) {
+          found.push_back({s, {q, pq}});
+        } else {
+          found.push_back({q, {s, ps}});
+        }
+      });
+    }
   }
   // Each pair under its lower id, in the order found (a counting sort).
+  start_.assign(static_cast<size_t>(nseg) + 1, 0);
+  for (const auto& found : found_)
+    for (const auto& f : found) ++start_[static_cast<size_t>(f.first) + 1];
   for (int s = 0; s < nseg; ++s) start_[static_cast<size_t>(s) + 1] += start_[static_cast<size_t>(s)];
-  partners_.resize(found_.size());
+  partners_.resize(static_cast<size_t>(start_.back()));
   std::vector<int>& fill = fill_;
   fill.assign(start_.begin(), start_.end() - 1);
-  for (const auto& [lo, partner] : found_) partners_[static_cast<size_t>(fill[static_cast<size_t>(lo)]++)] = partner;
+  for (const auto& found : found_)
+    for (const auto& [lo, partner] : found) partners_[static_cast<size_t>(fill[static_cast<size_t>(lo)]++)] = partner;
 }
 
 bool NeighbourList::update(const Population& pop, const Positions& r, double reach, double box, bool pairs,

@@ -94,13 +94,18 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
 }
 
 namespace {
-constexpr int kBlock = 32;             // cells per work item of the list's build
-constexpr int kMinParallelBlocks = 8;  // as the Model's: fewer blocks, one thread
+constexpr int kBlock = 8;               // cells per work item of the list's build
+constexpr int kMinParallelBlocks = 32;  // 256 cells (the Model's 8 x 32); fewer: one thread
 }  // namespace
 
 // The narrow phase: every pair solved once (from the side the broad phase visits it from), in
 // its canonical order (lower segment id first), with exactly the geometry and force both cells
 // computed before (D40). Each segment's list holds the pairs it found; rev the others.
+// The Verlet list files a pair under its lower id, so low-id blocks solve most pairs (cell c
+// owns its pairs with higher ids, ~ 1 - c / cells of them): a split into halves gave the first
+// of two threads 63% of this loop on Movie 2.6. Small blocks dealt round-robin balance it
+// (thread_balance.py counts each thread's share, which needs a fixed assignment: not dynamic);
+// each block writes only its own list, so the result is the same whichever thread solves it.
 template <int D, bool kInterval>
 void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   using V = VecD<D>;
@@ -112,7 +117,7 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   L.own_end.resize(static_cast<size_t>(nseg));
   L.rev_start.assign(static_cast<size_t>(nseg) + 1, 0);
   L.rev_fill.assign(static_cast<size_t>(nseg), 0);
-#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+#pragma omp parallel for schedule(static, 1) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) {
     std::vector<Contact>& out = L.block[static_cast<size_t>(b)];
     out.clear();

@@ -61,8 +61,9 @@ class NeighbourList {
   int gap_ = 1;  // same_cell_gap of the pairs
   std::vector<int> start_;
   std::vector<Partner> partners_;
-  std::vector<std::pair<int, Partner>> found_;  // build_pairs: (lower id, partner) as found
-  std::vector<int> fill_;                        // build_pairs: the next slot per segment
+  // build_pairs: per block of cells, (lower id, partner) in the order found
+  std::vector<std::vector<std::pair<int, Partner>>> found_;
+  std::vector<int> fill_;  // build_pairs: the next slot per segment
   long builds_ = 0;
 };
 
