@@ -52,7 +52,7 @@ bool Simulation::advance_to(double t_end, const std::function<void(double)>& pro
     } catch (const IntegrationError& e) {
       fail_in_integrator(e.what());  // t_ and pop_.r are still those at the start of the step
     }
-    const double disp = check_step(scratch_, h);
+    const double disp = check_step(scratch_, h, limit);
     if (disp > limit) {
       // A particle moved more than W/4 (the thesis's collision-detection bound behind the
       // maximum step): take the step again, shorter. Only a step below the floor is a failure.
@@ -94,7 +94,23 @@ double displacement(const Positions& now, const Positions& before, int p) {
 }
 }  // namespace
 
-double Simulation::check_step(const Positions& before, double h) {
+double Simulation::check_step(const Positions& before, double h, double limit) {
+  // First the squared displacements, in a loop without branches or hypot (which was 2-3% of a
+  // 10,000-rod run). Below limit^2 with a margin far above their rounding (a few ulp), every
+  // hypot is below limit too, so the decisions are those of the exact loop; a non-finite state
+  // fails the test and is named by the exact loop.
+  const double* r = pop_.r.data();
+  const double* b = before.data();
+  const Eigen::Index n = pop_.r.size();
+  const Eigen::Index cols = pop_.r.cols();
+  double worst2 = 0, sum2 = 0;  // the sum carries a NaN or infinity, which max would drop
+  for (Eigen::Index i = 0; i < n; i += cols) {
+    double d2 = 0;
+    for (Eigen::Index k = 0; k < cols; ++k) d2 += (r[i + k] - b[i + k]) * (r[i + k] - b[i + k]);
+    worst2 = std::max(worst2, d2);
+    sum2 += d2;
+  }
+  if (std::isfinite(sum2) && worst2 < limit * limit * (1 - 1e-9)) return std::sqrt(worst2);
   double worst = 0;
   for (int p = 0; p < pop_.particles(); ++p) {
     const double disp = displacement(pop_.r, before, p);

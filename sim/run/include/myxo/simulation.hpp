@@ -92,8 +92,9 @@ class Simulation final : private OdeSystem {
   }
   void block_residual(const Positions& U, Positions& out) override { model_.contact_residual(pop_, U, out); }
   bool degenerate(const Positions& y) const override { return model_.degenerate_geometry(pop_, y); }
-  // Largest particle displacement of the step; throws on a non-finite state.
-  double check_step(const Positions& before, double h);
+  // The largest particle displacement of the step if it may exceed `limit`, else some value
+  // below limit (the exact maximum is only needed to shorten a step); throws on a non-finite state.
+  double check_step(const Positions& before, double h, double limit);
   // Throws IntegrationError "unstable at t = ... s: cell <c> <why>; largest force on it: <term>".
   // cell < 0: the cell that moved most from `before`.
   [[noreturn]] void fail(const Positions& before, const std::string& why, int cell = -1);
