@@ -2,10 +2,12 @@
 // reaction, the biofilm membership and the pseudo surface tension, the 3D starts, and the shipped
 // Movie 6.x scenarios.
 #include <doctest/doctest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "myxo/biofilm.hpp"
@@ -156,6 +158,35 @@ TEST_CASE("biofilm: a cell resting on another is in it, a cell floating alone is
   place(q, 2, 0, W, 1.5 * W);
   in = membership(m, q);
   CHECK(in[static_cast<size_t>(2 * m.cell.N)] == 1);
+}
+
+TEST_CASE("biofilm: searched by 2 threads, the same members and contacts as by 1 (300 cells in three layers)") {
+  const ModelParams m = open_3d();
+  const double W = m.cell.W;
+  Population p;
+  p.resize(300, m.cell.N, 3);  // 10 blocks of 32 cells: the search runs in parallel
+  Rng rng(6);
+  for (int c = 0; c < 300; ++c)  // a 20 um square, three layers W apart: many chains of contacts
+    place(p, c, rng.uniform(0, 20 * um), rng.uniform(0, 20 * um), (0.5 + (c % 3)) * W + rng.uniform(0, 0.03 * um),
+          rng.uniform(-0.02, 0.02));
+  std::vector<uint8_t> in[2];
+  std::vector<std::pair<int, int>> contacts[2];
+  for (int t = 0; t < 2; ++t) {
+    omp_set_num_threads(t + 1);
+    NeighbourGrid grid;
+    const BiofilmRule rule = biofilm_rule(m);
+    grid.build(p, p.r, rule.W + rule.d_e, rule.box);
+    Biofilm film(rule);
+    film.compute(p, p.r, grid, in[t]);
+    contacts[t] = film.contacts();
+  }
+  const long members = std::count(in[0].begin(), in[0].end(), 1);
+  MESSAGE(members << " of " << p.particles() << " particles in, " << contacts[0].size() << " contacts");
+  CHECK(contacts[0].size() > 500);
+  CHECK(members > p.particles() / 3 + 100);  // more than the roots: chains through upper layers
+  CHECK(members < p.particles());           // and not everything
+  CHECK(in[0] == in[1]);
+  CHECK(contacts[0] == contacts[1]);
 }
 
 TEST_CASE("biofilm: the same-cell rule stops a zigzag chain up two cells side by side (6.2)") {

@@ -38,6 +38,7 @@ class Biofilm {
  private:
   BiofilmRule rule_;
   std::vector<std::pair<int, int>> edges_;
+  std::vector<std::vector<std::pair<int, int>>> found_;  // per block of cells, before the sort
   std::vector<int> start_, nbr_, queue_;
   std::vector<uint8_t> seen_;
 };
