@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "myxo/cell_blocks.hpp"
 #include "myxo/segment.hpp"
 
 namespace myxo {
-
-namespace {
-constexpr int kBlock = 32;             // cells per work item of the contacts' search
-constexpr int kMinParallelBlocks = 8;  // as the Model's: fewer blocks, one thread
-}  // namespace
 
 void Biofilm::compute(const Population& pop, const Positions& r, const NeighbourGrid& grid, std::vector<uint8_t>& in) {
   const int N = pop.N, spc = N - 1, n = pop.particles();
@@ -25,36 +21,29 @@ void Biofilm::compute(const Population& pop, const Positions& r, const Neighbour
   // Direct contacts with a non-root end (a contact between two roots leads nowhere new): searched
   // from the segments with a non-root particle only, each with all its candidates (a pair of two
   // such segments is found from both sides; the duplicates go below), so a scene lying on the
-  // substratum costs one pass over the particles. Blocks of cells search in parallel into lists
-  // of their own; the sort below makes the set's order independent of who found what.
-  const int cells = pop.cells(), blocks = (cells + kBlock - 1) / kBlock;
-  found_.resize(static_cast<size_t>(blocks));
-#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
-  for (int blk = 0; blk < blocks; ++blk) {
-    std::vector<std::pair<int, int>>& found = found_[static_cast<size_t>(blk)];
-    found.clear();
-    for (int s = blk * kBlock * spc; s < std::min(cells, (blk + 1) * kBlock) * spc; ++s) {
-      const int cs = s / spc, i = s % spc, ps = cs * N + i;
-      if (in[static_cast<size_t>(ps)] && in[static_cast<size_t>(ps) + 1]) continue;
-      grid.for_each_candidate<3>(s, [&](int q) {
-        const int cq = q / spc, j = q % spc;
-        if (q == s || (cq == cs && std::abs(i - j) < rule_.gap)) return;
-        // The pair in its canonical order (lower segment id first, as SegmentContact): the closest
-        // points of parallel segments depend on the order, so both visits must agree.
-        const int p1 = s < q ? ps : cq * N + j, p2 = s < q ? cq * N + j : ps;
-        const Eigen::Vector3d a1 = at<3>(r, p1), b1 = at<3>(r, p1 + 1);
-        const Eigen::Vector3d shift = periodic_shift<3>(a1, at<3>(r, p2), rule_.box);
-        const ClosestPointsD<3> cp = closest_points<3>(a1, b1, at<3>(r, p2) + shift, at<3>(r, p2 + 1) + shift);
-        if (cp.dist2 >= reach2) return;
-        // P = 0: particle i only; P = 1: i + 1 only; between: both.
-        const int a_lo = cp.s == 1 ? p1 + 1 : p1, a_hi = cp.s == 0 ? p1 : p1 + 1;
-        const int b_lo = cp.t == 1 ? p2 + 1 : p2, b_hi = cp.t == 0 ? p2 : p2 + 1;
-        for (int a = a_lo; a <= a_hi; ++a)
-          for (int b = b_lo; b <= b_hi; ++b)
-            if (!(in[static_cast<size_t>(a)] && in[static_cast<size_t>(b)])) found.emplace_back(std::min(a, b), std::max(a, b));
-      });
-    }
-  }
+  // substratum costs one pass over the particles. Blocks of cells search in parallel
+  // (search_cell_blocks); the sort below makes the set's order independent of who found what.
+  search_cell_blocks(pop.cells(), spc, found_, [&](int s, std::vector<std::pair<int, int>>& found) {
+    const int cs = s / spc, i = s % spc, ps = cs * N + i;
+    if (in[static_cast<size_t>(ps)] && in[static_cast<size_t>(ps) + 1]) return;
+    grid.for_each_candidate<3>(s, [&](int q) {
+      const int cq = q / spc, j = q % spc;
+      if (q == s || (cq == cs && std::abs(i - j) < rule_.gap)) return;
+      // The pair in its canonical order (lower segment id first, as SegmentContact): the closest
+      // points of parallel segments depend on the order, so both visits must agree.
+      const int p1 = s < q ? ps : cq * N + j, p2 = s < q ? cq * N + j : ps;
+      const Eigen::Vector3d a1 = at<3>(r, p1), b1 = at<3>(r, p1 + 1);
+      const Eigen::Vector3d shift = periodic_shift<3>(a1, at<3>(r, p2), rule_.box);
+      const ClosestPointsD<3> cp = closest_points<3>(a1, b1, at<3>(r, p2) + shift, at<3>(r, p2 + 1) + shift);
+      if (cp.dist2 >= reach2) return;
+      // P = 0: particle i only; P = 1: i + 1 only; between: both.
+      const int a_lo = cp.s == 1 ? p1 + 1 : p1, a_hi = cp.s == 0 ? p1 : p1 + 1;
+      const int b_lo = cp.t == 1 ? p2 + 1 : p2, b_hi = cp.t == 0 ? p2 : p2 + 1;
+      for (int a = a_lo; a <= a_hi; ++a)
+        for (int b = b_lo; b <= b_hi; ++b)
+          if (!(in[static_cast<size_t>(a)] && in[static_cast<size_t>(b)])) found.emplace_back(std::min(a, b), std::max(a, b));
+    });
+  });
   for (const auto& found : found_) edges_.insert(edges_.end(), found.begin(), found.end());
   std::sort(edges_.begin(), edges_.end());
   edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());

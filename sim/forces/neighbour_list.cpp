@@ -4,14 +4,12 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "myxo/cell_blocks.hpp"
 #include "myxo/segment.hpp"
 
 namespace myxo {
 
 namespace {
-
-constexpr int kBlock = 32;             // cells per work item of the pairs' search
-constexpr int kMinParallelBlocks = 8;  // as the Model's: fewer blocks, one thread
 
 // Whether some particle of r (n rows of D coordinates, row-major) is more than sqrt(lim2) from its
 // row of ref. The displacement is taken per coordinate as in the general loop this replaces
@@ -65,40 +63,33 @@ bool NeighbourList::moved_too_far(const Positions& r, double box) const {
 // near along one cell. Boxes, not closest points: the test has no division, and in the first
 // seconds of a random start the list is rebuilt often (NUMERICS "The Verlet list's pairs").
 // A non-finite coordinate fails no comparison, so such a pair is kept, as the narrow phase sees it.
-// Blocks of cells search in parallel, each into its own list; they are filed in block order, so
-// the partners are in the order one thread finds them, for any thread count.
+// Blocks of cells search in parallel (search_cell_blocks); they are filed in block order, so the
+// partners are in the order one thread finds them, for any thread count.
 template <int D>
 void NeighbourList::build_pairs(const Population& pop, const Positions& r) {
   using V = VecD<D>;
   const int spc = pop.N - 1, cells = pop.cells(), nseg = cells * spc;
-  const int blocks = (cells + kBlock - 1) / kBlock;
   const double lim = (reach_ + skin_) * NeighbourGrid::kMargin;
-  found_.resize(static_cast<size_t>(blocks));
-#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
-  for (int b = 0; b < blocks; ++b) {
-    std::vector<std::pair<int, Partner>>& found = found_[static_cast<size_t>(b)];
-    found.clear();
-    for (int s = b * kBlock * spc; s < std::min(cells, (b + 1) * kBlock) * spc; ++s) {
-      const int cs = s / spc, is = s - cs * spc, ps = pop.segment_row(s);
-      const V a1 = at<D>(r, ps), b1 = at<D>(r, ps + 1);
-      grid_.for_each_candidate_once<D>(s, [&](int q) {
-        if (q == s) return;
-        const int cq = q / spc, iq = q - cq * spc;
-        if (cq == cs && std::abs(is - iq) < gap_) return;
-        const int pq = pop.segment_row(q);
-        const V shift = periodic_shift<D>(a1, at<D>(r, pq), box_);
-        const V a2 = at<D>(r, pq) + shift, b2 = at<D>(r, pq + 1) + shift;
-        // The two bounding boxes farther apart than reach + skin along some axis: no point of one
-        // comes within reach of the other while every point moves less than skin/2.
-        if (boxes_farther_than<D>(a1, b1, a2, b2, lim)) return;
-        if (s < q) {
-          found.push_back({s, {q, pq}});
-        } else {
-          found.push_back({q, {s, ps}});
-        }
-      });
-    }
-  }
+  search_cell_blocks(cells, spc, found_, [&](int s, std::vector<std::pair<int, Partner>>& found) {
+    const int cs = s / spc, is = s - cs * spc, ps = pop.segment_row(s);
+    const V a1 = at<D>(r, ps), b1 = at<D>(r, ps + 1);
+    grid_.for_each_candidate_once<D>(s, [&](int q) {
+      if (q == s) return;
+      const int cq = q / spc, iq = q - cq * spc;
+      if (cq == cs && std::abs(is - iq) < gap_) return;
+      const int pq = pop.segment_row(q);
+      const V shift = periodic_shift<D>(a1, at<D>(r, pq), box_);
+      const V a2 = at<D>(r, pq) + shift, b2 = at<D>(r, pq + 1) + shift;
+      // The two bounding boxes farther apart than reach + skin along some axis: no point of one
+      // comes within reach of the other while every point moves less than skin/2.
+      if (boxes_farther_than<D>(a1, b1, a2, b2, lim)) return;
+      if (s < q) {
+        found.push_back({s, {q, pq}});
+      } else {
+        found.push_back({q, {s, ps}});
+      }
+    });
+  });
   // Each pair under its lower id, in the order found (a counting sort).
   start_.assign(static_cast<size_t>(nseg) + 1, 0);
   for (const auto& found : found_)

@@ -1,0 +1,29 @@
+#pragma once
+// Searches over segments split into blocks of cells that run in parallel, each block filling a
+// list of its own (NeighbourList's pairs, Biofilm's contacts). The lists are in block order, and
+// each holds what one thread finds in that block, so whatever merges them in order sees the same
+// sequence for any thread count.
+#include <algorithm>
+#include <vector>
+
+namespace myxo {
+
+inline constexpr int kCellsPerBlock = 32;  // cells per work item
+inline constexpr int kMinParallelBlocks = 8;  // fewer blocks: one thread (a region costs more)
+
+// fn(s, list) for every segment s of `cells` cells of `spc` segments each; `lists` gets one
+// cleared list per block, and fn appends to the list of s's block.
+template <class T, class Fn>
+void search_cell_blocks(int cells, int spc, std::vector<std::vector<T>>& lists, Fn&& fn) {
+  const int blocks = (cells + kCellsPerBlock - 1) / kCellsPerBlock;
+  lists.resize(static_cast<size_t>(blocks));
+#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+  for (int b = 0; b < blocks; ++b) {
+    std::vector<T>& list = lists[static_cast<size_t>(b)];
+    list.clear();
+    const int last = std::min(cells, (b + 1) * kCellsPerBlock) * spc;
+    for (int s = b * kCellsPerBlock * spc; s < last; ++s) fn(s, list);
+  }
+}
+
+}  // namespace myxo
