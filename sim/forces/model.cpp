@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "myxo/cell_blocks.hpp"
+
 namespace myxo {
 
 Model::Model(const ModelParams& params)
@@ -71,10 +73,10 @@ void Model::accumulate(const Population& pop, const Positions& r, int first, int
 }
 
 namespace {
-constexpr int kBlock = 32;  // cells per work item
-// Below this many blocks one thread does it all: a parallel region per evaluation costs more
-// than it saves for small populations (and much more on a loaded machine).
-constexpr int kMinParallelBlocks = 8;
+// Work items of kCellsPerBlock cells; below kMinParallelBlocks of them one thread does it all: a
+// parallel region per evaluation costs more than it saves for small populations (and much more
+// on a loaded machine). Both from cell_blocks.hpp, which the parallel searches share.
+constexpr int kBlock = kCellsPerBlock;
 }
 
 void Model::drift(const Population& pop, const Positions& r, Positions& v, bool within_cells) {

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <type_traits>
 
+#include "myxo/cell_blocks.hpp"
 #include "myxo/cell_stiffness.hpp"
 #include "myxo/laws/segment_contact.hpp"
 #include "myxo/neighbour_grid.hpp"
@@ -94,8 +95,9 @@ bool SegmentContact::chapter3_keeps(const ForceContext& ctx, int p1, int i1, int
 }
 
 namespace {
-constexpr int kBlock = 8;               // cells per work item of the list's build
-constexpr int kMinParallelBlocks = 32;  // 256 cells (the Model's 8 x 32); fewer: one thread
+constexpr int kBlock = 8;  // cells per work item of the list's build: small, dealt round-robin (below)
+// Parallel from the same population size as the Model's loops (cell_blocks.hpp): 256 cells.
+constexpr int kMinListBlocks = kMinParallelBlocks * kCellsPerBlock / kBlock;
 }  // namespace
 
 // The narrow phase: every pair solved once (from the side the broad phase visits it from), in
@@ -117,7 +119,7 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   L.own_end.resize(static_cast<size_t>(nseg));
   L.rev_start.assign(static_cast<size_t>(nseg) + 1, 0);
   L.rev_fill.assign(static_cast<size_t>(nseg), 0);
-#pragma omp parallel for schedule(static, 1) if (blocks >= kMinParallelBlocks)
+#pragma omp parallel for schedule(static, 1) if (blocks >= kMinListBlocks)
   for (int b = 0; b < blocks; ++b) {
     std::vector<Contact>& out = L.block[static_cast<size_t>(b)];
     out.clear();
@@ -192,7 +194,7 @@ void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   }
   for (int x = 0; x < nseg; ++x) L.rev_start[static_cast<size_t>(x) + 1] += L.rev_start[static_cast<size_t>(x)];
   L.rev.resize(static_cast<size_t>(L.rev_start.back()));
-#pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
+#pragma omp parallel for schedule(static) if (blocks >= kMinListBlocks)
   for (int b = 0; b < blocks; ++b) {
     const std::vector<Contact>& own = L.block[static_cast<size_t>(b)];
     for (int s = b * kBlock * spc; s < std::min(cells, (b + 1) * kBlock) * spc; ++s) {

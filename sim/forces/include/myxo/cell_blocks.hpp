@@ -1,8 +1,8 @@
 #pragma once
-// Searches over segments split into blocks of cells that run in parallel, each block filling a
-// list of its own (NeighbourList's pairs, Biofilm's contacts). The lists are in block order, and
-// each holds what one thread finds in that block, so whatever merges them in order sees the same
-// sequence for any thread count.
+// Work split into blocks of cells, the unit of the Model's parallel loops; and searches over
+// segments run in parallel by such blocks, each block filling a list of its own (NeighbourList's
+// pairs, Biofilm's contacts). The lists are in block order, and each holds what one thread finds
+// in that block, so whatever merges them in order sees the same sequence for any thread count.
 #include <algorithm>
 #include <vector>
 
