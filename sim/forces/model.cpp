@@ -72,20 +72,18 @@ void Model::accumulate(const Population& pop, const Positions& r, int first, int
     if (!within_cells || !t->needs_grid()) t->add(ctx, first, last, F_);
 }
 
-namespace {
-// Work items of kCellsPerBlock cells; below kMinParallelBlocks of them one thread does it all: a
-// parallel region per evaluation costs more than it saves for small populations (and much more
-// on a loaded machine). Both from cell_blocks.hpp, which the parallel searches share.
-constexpr int kBlock = kCellsPerBlock;
-}
+// The parallel loops below take work items of kCellsPerBlock cells; below kMinParallelBlocks of
+// them one thread does it all: a parallel region per evaluation costs more than it saves for small
+// populations (and much more on a loaded machine). Both from cell_blocks.hpp, which the parallel
+// searches share.
 
 void Model::drift(const Population& pop, const Positions& r, Positions& v, bool within_cells) {
   if (v.rows() != r.rows() || v.cols() != r.cols()) v.resize(r.rows(), r.cols());
   const int cells = pop.cells(), N = pop.N;
-  const int blocks = (cells + kBlock - 1) / kBlock;
+  const int blocks = block_count(cells);
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) {
-    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    const int first = b * kCellsPerBlock, last = std::min(cells, first + kCellsPerBlock);
     accumulate(pop, r, first, last, within_cells);
     drag_.velocity(axes_, F_, first * N, last * N, v, &pop.restricted);
   }
@@ -117,12 +115,12 @@ bool Model::add_cell_stiffness(const Population& pop, const Positions& r, Eigen:
   prepare(pop, r);
   const ForceContext ctx = context(pop, r);
   const int cells = pop.cells();
-  const int blocks = (cells + kBlock - 1) / kBlock;
+  const int blocks = block_count(cells);
   couplings_.resize(static_cast<size_t>(blocks));
   bool any = false;
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks) reduction(|| : any)
   for (int b = 0; b < blocks; ++b) {
-    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    const int first = b * kCellsPerBlock, last = std::min(cells, first + kCellsPerBlock);
     compute_body_axes(pop, r, first, last, axes_, p_.rules);
     std::vector<PairCoupling>& pairs = couplings_[static_cast<size_t>(b)];
     pairs.clear();
@@ -138,8 +136,8 @@ void Model::contact_residual(const Population& pop, const Positions& U, Position
   const int blocks = static_cast<int>(couplings_.size());
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) {
-    const Eigen::Index r0 = static_cast<Eigen::Index>(b) * kBlock * N;
-    const Eigen::Index rows = static_cast<Eigen::Index>(std::min(cells, (b + 1) * kBlock) - b * kBlock) * N;
+    const Eigen::Index r0 = static_cast<Eigen::Index>(b) * kCellsPerBlock * N;
+    const Eigen::Index rows = static_cast<Eigen::Index>(std::min(cells, (b + 1) * kCellsPerBlock) - b * kCellsPerBlock) * N;
     out.middleRows(r0, rows).setZero();
     for (const PairCoupling& pc : couplings_[static_cast<size_t>(b)]) {  // in the fixed order they were added
       const double* ux0 = U.data() + static_cast<Eigen::Index>(pc.px) * D;
@@ -168,10 +166,10 @@ std::vector<double> Model::segment_energy(const Population& pop, const Positions
   prepare(pop, r);
   const ForceContext ctx = context(pop, r);
   const int cells = pop.cells();
-  const int blocks = (cells + kBlock - 1) / kBlock;
+  const int blocks = block_count(cells);
   for (const auto& t : terms_) {
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
-    for (int b = 0; b < blocks; ++b) t->segment_energy(ctx, b * kBlock, std::min(cells, (b + 1) * kBlock), out);
+    for (int b = 0; b < blocks; ++b) t->segment_energy(ctx, b * kCellsPerBlock, std::min(cells, (b + 1) * kCellsPerBlock), out);
   }
   return out;
 }
@@ -199,9 +197,9 @@ std::string Model::dominant_term(const Population& pop, const Positions& r, int 
 void Model::forces(const Population& pop, const Positions& r, Positions& F) {
   prepare(pop, r);
   const int cells = pop.cells();
-  const int blocks = (cells + kBlock - 1) / kBlock;
+  const int blocks = block_count(cells);
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
-  for (int b = 0; b < blocks; ++b) accumulate(pop, r, b * kBlock, std::min(cells, (b + 1) * kBlock));
+  for (int b = 0; b < blocks; ++b) accumulate(pop, r, b * kCellsPerBlock, std::min(cells, (b + 1) * kCellsPerBlock));
   F = F_;
 }
 
@@ -233,11 +231,11 @@ Model::Power Model::power(const Population& pop, const Positions& r) {
     v_.resize(n, d);
   }
   const int cells = pop.cells(), N = pop.N;
-  const int blocks = (cells + kBlock - 1) / kBlock;
+  const int blocks = block_count(cells);
   std::vector<std::array<double, 3>> partial(static_cast<size_t>(blocks));
 #pragma omp parallel for schedule(static) if (blocks >= kMinParallelBlocks)
   for (int b = 0; b < blocks; ++b) {
-    const int first = b * kBlock, last = std::min(cells, first + kBlock);
+    const int first = b * kCellsPerBlock, last = std::min(cells, first + kCellsPerBlock);
     const Eigen::Index r0 = static_cast<Eigen::Index>(first) * N, rows = static_cast<Eigen::Index>(last - first) * N;
     compute_body_axes(pop, r, first, last, axes_, p_.rules);
     Fe_.middleRows(r0, rows).setZero();

@@ -112,7 +112,7 @@ template <int D, bool kInterval>
 void SegmentContact::build_list(const ForceContext& ctx, ContactList& L) const {
   using V = VecD<D>;
   const int N = ctx.pop.N, spc = N - 1, cells = ctx.pop.cells(), nseg = cells * spc;
-  const int blocks = (cells + kBlock - 1) / kBlock;
+  const int blocks = block_count(cells, kBlock);
   const double W2 = W_ * W_, reach = W_ * NeighbourGrid::kMargin;
   L.block.resize(static_cast<size_t>(blocks));
   L.own_begin.resize(static_cast<size_t>(nseg));
